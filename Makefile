@@ -1,0 +1,32 @@
+# `make run`: install into .venv and run the default experiment.
+# `make test`: install into .venv (with test extras) and run the whole test suite.
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+JOBS ?= 2
+
+.PHONY: run test test-quick bench clean
+
+$(BIN)/activate:
+	@$(PYTHON) -c 'import sys; v = sys.version_info; sys.exit(0 if v[:2] == (3, 11) else print(f"warning: Python {v[0]}.{v[1]}; PyBullet ships wheels only up to 3.11") or 0)'
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(VENV)/.installed: $(BIN)/activate pyproject.toml
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	@touch $@
+
+run: $(VENV)/.installed
+	$(BIN)/python -m experiments.run
+
+test: $(VENV)/.installed
+	$(BIN)/python -m pytest -n $(JOBS) --durations=15
+
+test-quick: $(VENV)/.installed
+	$(BIN)/python -m pytest -n $(JOBS) -m "not slow"
+
+bench: $(VENV)/.installed
+	$(BIN)/python -m benchmarks.bench_loop
+
+clean:
+	rm -rf $(VENV) .pytest_cache

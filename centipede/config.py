@@ -1,0 +1,335 @@
+"""Typed configuration of a run: the schemas Hydra validates types against, and the
+range checks done once, at the door, before anything is simulated.
+
+All values are SI (m, kg, s, N, rad). Each default carries the reason it was chosen;
+MODEL.md §2 leaves these to us ("plausible centipede-scale values").
+
+Scale of the default robot: 20 segments of 4 mm (Table 1) make an 80 mm body, the size
+of a *Scolopendra* of a few grams. Masses are split 60 mg at each leg base C, 30 mg at
+each pitch joint T and 20 mg in each foot: 2.2 g in all. The default gait keeps about 8
+legs down, each carrying ≈ 2.7 mN, seven times the paper's contact threshold
+N_contact = 0.4 mN: contact is sensed with a margin.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+
+#: PyBullet sizes its shared-memory state commands by MAX_DEGREE_OF_FREEDOM = 128:
+#: measured with this robot, 41 legs (125 joints) work and 42 legs (128 joints) make
+#: getJointStates and getLinkStates fail. A robot must have fewer than 128 joints.
+ENGINE_MAX_DOF = 128
+
+
+@dataclass
+class RobotConfig:
+    """Mechanical model of MODEL.md §2 (paper Fig. 4, Table 1)."""
+
+    #: Number of legs (= body segments). Default 20, a mid-sized centipede.
+    n_legs: int = 20
+    #: |r_T,i − r_C,i| (m). Table 1.
+    t_to_c: float = 2.0e-3
+    #: |r_C,i − r_T,i+1| (m). Table 1.
+    c_to_t: float = 2.0e-3
+    #: Point mass at each leg base C_i (kg). 60 mg: the bulk of a segment.
+    mass_c: float = 6.0e-5
+    #: Point mass at each pitch joint T_i (kg). 30 mg: the intersegmental membrane region.
+    mass_t: float = 3.0e-5
+    #: Point mass of each foot L_i (kg). 20 mg: a leg (pair) is ≈ 1 % of the body mass.
+    mass_foot: float = 2.0e-5
+    #: Collision radius of the body points T_i, C_i (m). Half a segment's height.
+    body_radius: float = 0.5e-3
+    #: Collision radius of a foot (m). A tarsus claw is a fraction of a millimetre.
+    foot_radius: float = 0.3e-3
+    #: Shortest physical leg (m); every commanded length is clamped to it (MODEL.md §5).
+    leg_length_min: float = 4.0e-3
+    #: Longest physical leg (m). Room for the P=2 inverse kinematics (≈ 9.7 mm at most).
+    leg_length_max: float = 11.0e-3
+    #: Physical range of the leg-base angle either side of the body normal (rad); the
+    #: natural angle is clamped to it. 1.0 rad ≈ 57°, beyond the 35° the stroke needs.
+    hip_angle_limit: float = 1.0
+    #: Linear RTS stiffness of a leg (N/m). 5 N/m: a support leg's 2.7 mN compress it by
+    #: ≈ 0.5 mm (6 % of its length), enough for ≈ 8 legs to share the load on flat
+    #: ground. Stiffer legs (20 N/m) give fewer support legs and a bouncing start.
+    leg_stiffness: float = 5.0
+    #: Linear damper of a leg (N·s/m). With ≈ 8 legs down the body's vertical mode is
+    #: critically damped (8c ≈ 2√(8k·M)); c·dt/m_foot = 0.8 keeps the explicit step stable.
+    leg_damping: float = 8.0e-2
+    #: Rotational RTS stiffness at the leg base (N·m/rad). A 2 mN friction force on an
+    #: 8 mm leg (16 µN·m) deflects it by 0.02 rad.
+    hip_stiffness: float = 8.0e-4
+    #: Rotational damper at the leg base (N·m·s/rad). Over-damps the swinging leg
+    #: (c/(2√(k·m_foot·L̄²)) ≈ 0.2 ... 1.2 over the leg's modes) while keeping the explicit
+    #: step stable (c·dt / I_eff ≈ 0.55 at the default dt).
+    hip_damping: float = 3.0e-7
+    #: Pitch torsional spring at each inner T (N·m/rad). Half the body (10 segments,
+    #: 10 mN at ≈ 20 mm) bends it by ≈ 0.2 rad: flexible, like a centipede trunk.
+    body_stiffness: float = 1.0e-3
+    #: Pitch torsional damper at each inner T (N·m·s/rad). ζ ≈ 0.27 for the fastest
+    #: bending mode (ω ≈ 5500 rad/s, reduced inertia ≈ 3e-11 kg·m²): higher would make
+    #: the explicit step unstable (c·dt / I_eff must stay below ≈ 1).
+    body_damping: float = 1.0e-7
+    #: Foot–ground Coulomb friction coefficient. Claws grip: 1.0.
+    foot_friction: float = 1.0
+    #: Body–ground friction coefficient (only acts if the body touches the ground).
+    body_friction: float = 0.5
+
+
+@dataclass
+class ControllerConfig:
+    """The reflex law of MODEL.md §5–§6 with Table 1's constants."""
+
+    #: Which control law runs. Only the paper's law is in this issue.
+    name: str = "reflex"
+    #: V_stance (rad/s), Table 1.
+    v_stance: float = 5.0
+    #: V_swing (rad/s), Table 1.
+    v_swing: float = 5.0
+    #: V_landing (rad/s), Table 1.
+    v_landing: float = 15.0
+    #: x_AEP (m), anterior stroke limit, Table 1.
+    x_aep: float = 4.6e-3
+    #: x_PEP (m), posterior stroke limit, Table 1.
+    x_pep: float = 4.6e-3
+    #: N_contact (N), the contact threshold, Table 1.
+    n_contact: float = 4.0e-4
+    #: x_wait (m), Table 1; must lie in (−x_PEP, x_AEP).
+    x_wait: float = 1.38e-3
+    #: x_get (m), Table 1; must be below x_AEP.
+    x_get: float = 0.0
+    #: x_lost (m), Table 1; must be above −x_PEP.
+    x_lost: float = 1.38e-3
+    #: L̄, nominal (swing) natural length of a leg (m). 8 mm puts the stroke ends at
+    #: ±35° from the normal (asin(4.6/8)), a centipede-like leg angle.
+    l_bar: float = 8.0e-3
+    #: β, stroke modulation of the stance length (m). The stance foot is pressed
+    #: β = 1 mm deeper than the swing arc at mid-stroke (sign: MODEL.md §5, see
+    #: `centipede.controller`), twice the ≈ 0.5 mm load sag of a support leg, so the
+    #: swing foot clears the ground at mid-stroke.
+    beta: float = 1.0e-3
+    #: Guard of the P=2 inverse kinematics: |cos φ| is floored at this value so the
+    #: commanded length stays finite when the leg turns perpendicular to the body.
+    cos_phi_min: float = 0.1
+
+
+@dataclass
+class TerrainConfig:
+    """Ground of the run. This issue needs only flat ground."""
+
+    #: Scenario name (the config group option).
+    name: str = "flat"
+    #: Where the ground starts, relative to the head's initial position (m).
+    x_start: float = -0.2
+    #: Where the ground ends (m). 2 m is twice 20 s of walking at 45 mm/s.
+    x_end: float = 2.0
+    #: Height of the ground's top surface (m).
+    top: float = 0.0
+    #: Thickness of a ground box (m); only needs to exceed any penetration.
+    thickness: float = 0.01
+
+
+@dataclass
+class SimConfig:
+    """Time stepping, recording and engine settings."""
+
+    #: Simulated time (s). 20 s is Section 4's time scale of gait convergence.
+    duration: float = 20.0
+    #: Physics step (s). Limited by the explicit springs: the stiffest mode (body
+    #: pitch chain, ≈ 4000 rad/s) needs ω·dt < 2; 0.2 ms gives ω·dt ≈ 0.8.
+    physics_dt: float = 2.0e-4
+    #: Control step (s). 1 ms: legs move 5 mrad per step at V_stance.
+    control_dt: float = 1.0e-3
+    #: Recording interval (s). 10 ms (100 Hz): ≥ 20 samples per swing.
+    record_dt: float = 1.0e-2
+    #: Gravitational acceleration (m/s²).
+    gravity: float = 9.81
+    #: Constraint solver iterations per step. Bullet's default.
+    solver_iterations: int = 50
+    #: Contact breaking threshold (m). Bullet's default 0.02 (engine units) is 20 µm at
+    #: our mm scale; we keep a value well below the foot radius.
+    contact_breaking_threshold: float = 2.0e-5
+    #: Joint velocity clamp (SI: m/s or rad/s). Bullet's default clamp is 100 engine
+    #: units (0.1 m/s at our scale), which a falling body exceeds; raised far above any
+    #: physical speed, and reaching it is reported as a divergence.
+    max_joint_velocity: float = 10.0
+    #: Feet deeper than this in the ground mean the contact solver failed (m).
+    max_penetration: float = 0.3e-3
+    #: Gap between the lowest foot and the ground when the robot is placed (m).
+    initial_clearance: float = 1.0e-5
+    #: Time the placed robot stands with its controller frozen before t = 0 (s). The
+    #: slowest support mode (body on ≈ 10 legs, ω ≈ 220 rad/s, ζ ≈ 0.1) decays by e⁻⁴
+    #: in 0.2 s.
+    settle_time: float = 0.2
+
+
+@dataclass
+class RunConfig:
+    """Everything one run needs. The four groups are Hydra config groups."""
+
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    terrain: TerrainConfig = field(default_factory=TerrainConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+    #: Seed of every source of randomness in the run.
+    seed: int = 0
+
+
+class ConfigError(ValueError):
+    """An invalid configuration. The message names the field, the value and the range."""
+
+    def __init__(self, field_name: str, value: Any, allowed: str) -> None:
+        self.field_name = field_name
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"invalid config: {field_name} = {value!r}; allowed: {allowed}")
+
+
+def robot_dof(n_legs: int) -> int:
+    """Degrees of freedom of the multibody: 3 planar root joints, N−1 pitch joints
+    between segments, and 2 per leg (base rotation, leg length)."""
+    return 3 + (n_legs - 1) + 2 * n_legs
+
+
+def max_legs() -> int:
+    """Largest N whose multibody has fewer than ENGINE_MAX_DOF joints (41)."""
+    return (ENGINE_MAX_DOF - 1 - 2) // 3
+
+
+def _positive(name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ConfigError(name, value, "a finite number > 0")
+
+
+def _nonnegative(name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+        raise ConfigError(name, value, "a finite number >= 0")
+
+
+def _in_open(name: str, value: float, lo: float, hi: float, lo_name: str, hi_name: str) -> None:
+    if not (lo < value < hi):
+        raise ConfigError(name, value, f"({lo_name}, {hi_name}) = ({lo!r}, {hi!r})")
+
+
+def validate(cfg: RunConfig) -> None:
+    """Check every range once; raise ConfigError on the first violation.
+
+    Types and unknown keys are already enforced by the structured schema when Hydra
+    composes the config; this adds the physical and MODEL.md ranges.
+    """
+    r, c, t, s = cfg.robot, cfg.controller, cfg.terrain, cfg.sim
+    n_max = max_legs()
+    if not (2 <= r.n_legs <= n_max):
+        raise ConfigError(
+            "robot.n_legs",
+            r.n_legs,
+            f"2 ≤ n_legs ≤ {n_max} (the robot has 3·n_legs + 2 joints and PyBullet's "
+            f"state queries fail at {ENGINE_MAX_DOF} or more)",
+        )
+    for name in ("t_to_c", "c_to_t", "mass_c", "mass_t", "mass_foot", "body_radius",
+                 "foot_radius", "leg_length_min", "leg_length_max", "hip_angle_limit",
+                 "leg_stiffness", "hip_stiffness", "body_stiffness"):
+        _positive(f"robot.{name}", getattr(r, name))
+    for name in ("leg_damping", "hip_damping", "body_damping", "foot_friction",
+                 "body_friction"):
+        _nonnegative(f"robot.{name}", getattr(r, name))
+    if r.hip_angle_limit >= math.pi / 2:
+        raise ConfigError("robot.hip_angle_limit", r.hip_angle_limit, "(0, π/2) rad")
+    if r.leg_length_max <= r.leg_length_min:
+        raise ConfigError("robot.leg_length_max", r.leg_length_max,
+                          f"> robot.leg_length_min = {r.leg_length_min!r}")
+    if r.foot_radius >= r.leg_length_min:
+        raise ConfigError("robot.foot_radius", r.foot_radius,
+                          f"< robot.leg_length_min = {r.leg_length_min!r}")
+
+    if c.name != "reflex":
+        raise ConfigError("controller.name", c.name, "'reflex'")
+    for name in ("v_stance", "v_swing", "v_landing", "x_aep", "x_pep", "n_contact",
+                 "l_bar", "cos_phi_min"):
+        _positive(f"controller.{name}", getattr(c, name))
+    _nonnegative("controller.beta", c.beta)
+    _in_open("controller.x_wait", c.x_wait, -c.x_pep, c.x_aep, "−x_pep", "x_aep")
+    if not (c.x_lost > -c.x_pep):
+        raise ConfigError("controller.x_lost", c.x_lost, f"> −x_pep = {-c.x_pep!r}")
+    if not (c.x_get < c.x_aep):
+        raise ConfigError("controller.x_get", c.x_get, f"< x_aep = {c.x_aep!r}")
+    if c.cos_phi_min >= 1.0:
+        raise ConfigError("controller.cos_phi_min", c.cos_phi_min, "(0, 1)")
+    if not (r.leg_length_min < c.l_bar < r.leg_length_max):
+        raise ConfigError("controller.l_bar", c.l_bar,
+                          f"(robot.leg_length_min, robot.leg_length_max) = "
+                          f"({r.leg_length_min!r}, {r.leg_length_max!r})")
+    if not (c.l_bar + c.beta < r.leg_length_max):
+        raise ConfigError("controller.beta", c.beta,
+                          f"< robot.leg_length_max − l_bar = {r.leg_length_max - c.l_bar!r}")
+    stroke = max(c.x_aep, c.x_pep)
+    if stroke >= c.l_bar * math.sin(r.hip_angle_limit):
+        raise ConfigError("controller.x_aep", stroke,
+                          f"< l_bar·sin(robot.hip_angle_limit) = "
+                          f"{c.l_bar * math.sin(r.hip_angle_limit)!r} (the leg must reach "
+                          f"its stroke limits)")
+
+    if t.name != "flat":
+        raise ConfigError("terrain.name", t.name, "'flat'")
+    if not (t.x_end > t.x_start):
+        raise ConfigError("terrain.x_end", t.x_end, f"> terrain.x_start = {t.x_start!r}")
+    if not (t.x_start < 0.0):
+        raise ConfigError("terrain.x_start", t.x_start, "< 0 (the robot starts at x = 0)")
+    _positive("terrain.thickness", t.thickness)
+
+    for name in ("duration", "physics_dt", "control_dt", "record_dt", "gravity",
+                 "contact_breaking_threshold", "max_joint_velocity", "max_penetration"):
+        _positive(f"sim.{name}", getattr(s, name))
+    _nonnegative("sim.initial_clearance", s.initial_clearance)
+    _nonnegative("sim.settle_time", s.settle_time)
+    if s.solver_iterations < 1:
+        raise ConfigError("sim.solver_iterations", s.solver_iterations, "an integer ≥ 1")
+    for name in ("control_dt", "record_dt"):
+        ratio = getattr(s, name) / s.physics_dt
+        if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+            raise ConfigError(f"sim.{name}", getattr(s, name),
+                              f"a whole multiple of sim.physics_dt = {s.physics_dt!r}")
+    if s.duration < s.record_dt:
+        raise ConfigError("sim.duration", s.duration, f"≥ sim.record_dt = {s.record_dt!r}")
+    if not (0 <= cfg.seed < 2**32):
+        raise ConfigError("seed", cfg.seed, "an integer in [0, 2**32)")
+
+
+def register_configs() -> None:
+    """Register the schemas in Hydra's ConfigStore.
+
+    Each yaml in ``conf/<group>/`` names its schema (``<group>_schema``) first in its
+    defaults list, so a misspelt key or a wrong type is refused when Hydra composes.
+    """
+    cs = ConfigStore.instance()
+    cs.store(name="run_schema", node=RunConfig)
+    cs.store(group="robot", name="robot_schema", node=RobotConfig)
+    cs.store(group="controller", name="controller_schema", node=ControllerConfig)
+    cs.store(group="terrain", name="terrain_schema", node=TerrainConfig)
+    cs.store(group="sim", name="sim_schema", node=SimConfig)
+
+
+def as_dict(obj: Any) -> Any:
+    """A dataclass tree as plain dicts (for the manifest)."""
+    if hasattr(obj, "__dataclass_fields__"):
+        return {f.name: as_dict(getattr(obj, f.name)) for f in fields(obj)}
+    return obj
+
+
+__all__ = [
+    "ConfigError",
+    "ControllerConfig",
+    "ENGINE_MAX_DOF",
+    "RobotConfig",
+    "RunConfig",
+    "SimConfig",
+    "TerrainConfig",
+    "as_dict",
+    "max_legs",
+    "register_configs",
+    "robot_dof",
+    "validate",
+]

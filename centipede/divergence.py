@@ -1,0 +1,52 @@
+"""Signs that a simulation has stopped being physics.
+
+Each check names what failed, where and by how much, so a diverged run's summary says
+why it stopped. Thresholds come from the config (SI).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from centipede.config import RobotConfig, SimConfig
+from centipede.engine import ContactReading
+from centipede.kinematics import BodyPose, JointCoordinates
+
+_ROLES = ("root", "pitch", "hip", "leg")
+_ROOT_NAMES = ("root_x", "root_z", "root_pitch")
+
+
+def _joint_name(role: str, k: int) -> str:
+    if role == "root":
+        return _ROOT_NAMES[k]
+    if role == "pitch":
+        return f"pitch joint T_{k + 2}"
+    return f"{role} of leg {k + 1}"
+
+
+def divergence_reason(q: JointCoordinates, qd: JointCoordinates, velocity_fraction: float,
+                      pose: BodyPose, contacts: ContactReading, robot: RobotConfig,
+                      sim: SimConfig) -> str | None:
+    """None while the state is physical, else a sentence saying what went wrong."""
+    for label, coords in (("position", q), ("velocity", qd)):
+        for role in _ROLES:
+            values = getattr(coords, role)
+            bad = np.flatnonzero(~np.isfinite(values))
+            if bad.size:
+                return f"non-finite joint {label} at {_joint_name(role, int(bad[0]))}"
+    if velocity_fraction >= 0.99:
+        return (f"a joint reached the engine's velocity clamp (sim.max_joint_velocity = "
+                f"{sim.max_joint_velocity} SI units)")
+    if contacts.max_penetration > sim.max_penetration:
+        return (f"a robot point is {contacts.max_penetration:.3g} m deep in the ground "
+                f"(limit sim.max_penetration = {sim.max_penetration:.3g} m)")
+    flipped = np.flatnonzero(np.abs(pose.psi) > np.pi / 2)
+    if flipped.size:
+        i = int(flipped[0])
+        return f"segment {i + 1} is upside down (pitch {pose.psi[i]:.3f} rad)"
+    stretched = np.flatnonzero((q.leg <= 0.0) | (q.leg > 2.0 * robot.leg_length_max))
+    if stretched.size:
+        i = int(stretched[0])
+        return (f"leg {i + 1} has length {q.leg[i]:.3g} m, outside (0, 2 × "
+                f"robot.leg_length_max]")
+    return None

@@ -1,0 +1,23 @@
+# The default run: the paper's Section 4 experiment on flat ground.
+defaults:
+  - run_schema
+  - robot: default
+  - controller: reflex
+  - terrain: flat
+  - sim: default
+  - _self_
+
+seed: 0
+
+hydra:
+  run:
+    dir: results/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${hydra.job.override_dirname}
+  sweep:
+    dir: results/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    config:
+      override_dirname:
+        kv_sep: "="
+        item_sep: ","
+        exclude_keys: []

@@ -1,0 +1,3 @@
+# Defaults and their reasons: centipede/config.py (RobotConfig). Values SI.
+defaults:
+  - robot_schema

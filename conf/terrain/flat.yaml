@@ -1,0 +1,4 @@
+# Level ground (centipede/config.py, TerrainConfig).
+defaults:
+  - terrain_schema
+name: flat
