@@ -152,10 +152,13 @@ class SimConfig:
     #: Contact breaking threshold (m). Bullet's default 0.02 (engine units) is 20 µm at
     #: our mm scale; we keep a value well below the foot radius.
     contact_breaking_threshold: float = 2.0e-5
-    #: Joint velocity clamp (SI: m/s or rad/s). Bullet's default clamp is 100 engine
-    #: units (0.1 m/s at our scale), which a falling body exceeds; raised far above any
-    #: physical speed, and reaching it is reported as a divergence.
-    max_joint_velocity: float = 10.0
+    #: Velocity clamp of the sliding joints (root x, z and the legs; m/s). Bullet's
+    #: default clamp is 100 engine units (0.1 m/s at our scale), which a falling body
+    #: exceeds; raised far above any physical speed (walking is ≈ 0.05 m/s), and
+    #: reaching it is reported as a divergence.
+    max_linear_joint_velocity: float = 10.0
+    #: Velocity clamp of the rotating joints (rad/s); V_landing is 15 rad/s.
+    max_angular_joint_velocity: float = 1000.0
     #: Feet deeper than this in the ground mean the contact solver failed (m).
     max_penetration: float = 0.3e-3
     #: Gap between the lowest foot and the ground when the robot is placed (m).
@@ -281,7 +284,8 @@ def validate(cfg: RunConfig) -> None:
     _positive("terrain.thickness", t.thickness)
 
     for name in ("duration", "physics_dt", "control_dt", "record_dt", "gravity",
-                 "contact_breaking_threshold", "max_joint_velocity", "max_penetration"):
+                 "contact_breaking_threshold", "max_linear_joint_velocity",
+                 "max_angular_joint_velocity", "max_penetration"):
         _positive(f"sim.{name}", getattr(s, name))
     _nonnegative("sim.initial_clearance", s.initial_clearance)
     _nonnegative("sim.settle_time", s.settle_time)

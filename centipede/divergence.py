@@ -24,8 +24,31 @@ def _joint_name(role: str, k: int) -> str:
     return f"{role} of leg {k + 1}"
 
 
-def divergence_reason(q: JointCoordinates, qd: JointCoordinates, velocity_fraction: float,
-                      pose: BodyPose, contacts: ContactReading, robot: RobotConfig,
+def _at_clamp(qd: JointCoordinates, sim: SimConfig) -> str | None:
+    """The first joint whose speed reached 99 % of the engine's clamp."""
+    groups = (("root", np.array([0, 1]), sim.max_linear_joint_velocity,
+               "sim.max_linear_joint_velocity", "m/s"),
+              ("leg", None, sim.max_linear_joint_velocity, "sim.max_linear_joint_velocity",
+               "m/s"),
+              ("root", np.array([2]), sim.max_angular_joint_velocity,
+               "sim.max_angular_joint_velocity", "rad/s"),
+              ("pitch", None, sim.max_angular_joint_velocity,
+               "sim.max_angular_joint_velocity", "rad/s"),
+              ("hip", None, sim.max_angular_joint_velocity, "sim.max_angular_joint_velocity",
+               "rad/s"))
+    for role, select, clamp, name, unit in groups:
+        values = getattr(qd, role)
+        index = np.arange(values.size) if select is None else select
+        hit = index[np.abs(values[index]) >= 0.99 * clamp]
+        if hit.size:
+            k = int(hit[0])
+            return (f"{_joint_name(role, k)} reached the engine's velocity clamp "
+                    f"(|v| = {abs(values[k]):.4g} {unit}, {name} = {clamp:g})")
+    return None
+
+
+def divergence_reason(q: JointCoordinates, qd: JointCoordinates, pose: BodyPose,
+                      contacts: ContactReading, robot: RobotConfig,
                       sim: SimConfig) -> str | None:
     """None while the state is physical, else a sentence saying what went wrong."""
     for label, coords in (("position", q), ("velocity", qd)):
@@ -34,9 +57,9 @@ def divergence_reason(q: JointCoordinates, qd: JointCoordinates, velocity_fracti
             bad = np.flatnonzero(~np.isfinite(values))
             if bad.size:
                 return f"non-finite joint {label} at {_joint_name(role, int(bad[0]))}"
-    if velocity_fraction >= 0.99:
-        return (f"a joint reached the engine's velocity clamp (sim.max_joint_velocity = "
-                f"{sim.max_joint_velocity} SI units)")
+    clamped = _at_clamp(qd, sim)
+    if clamped:
+        return clamped
     if contacts.max_penetration > sim.max_penetration:
         return (f"a robot point is {contacts.max_penetration:.3g} m deep in the ground "
                 f"(limit sim.max_penetration = {sim.max_penetration:.3g} m)")

@@ -63,6 +63,9 @@ EVENTS_SCHEMA = pa.schema([
 ])
 
 
+SCHEMAS = {"legs": LEGS_SCHEMA, "body": BODY_SCHEMA, "events": EVENTS_SCHEMA}
+
+
 def _atomic_parquet(table: pa.Table, path: Path) -> None:
     tmp = path.with_name(path.name + ".tmp")
     pq.write_table(table, tmp)
@@ -78,6 +81,7 @@ class TableStream:
         self.partial_path = directory / f"{name}{PARTIAL_SUFFIX}"
         self._sink = pa.OSFile(str(self.partial_path), "wb")
         self._writer = pa.ipc.new_stream(self._sink, schema)
+        self._sink.flush()
         self.rows = 0
 
     def write(self, columns: dict[str, np.ndarray]) -> None:
@@ -101,9 +105,11 @@ class TableStream:
 
 def recover_partial(directory: Path) -> list[Path]:
     """Turn every ``*.arrows.partial`` stream of a killed run into Parquet, keeping all
-    complete batches. Returns the Parquet files written."""
+    complete batches (a torn last batch is dropped). Returns the Parquet files written."""
     written = []
     for partial in sorted(directory.glob(f"*{PARTIAL_SUFFIX}")):
+        name = partial.name[: -len(PARTIAL_SUFFIX)]
+        schema = SCHEMAS.get(name)
         batches = []
         try:
             with pa.ipc.open_stream(str(partial)) as reader:
@@ -111,10 +117,11 @@ def recover_partial(directory: Path) -> list[Path]:
                 for batch in reader:
                     batches.append(batch)
         except (pa.ArrowInvalid, OSError):
-            if not batches:
-                continue
+            pass
+        if schema is None:
+            continue
         table = pa.Table.from_batches(batches, schema=schema)
-        final = directory / (partial.name[: -len(PARTIAL_SUFFIX)] + ".parquet")
+        final = directory / f"{name}.parquet"
         _atomic_parquet(table, final)
         partial.unlink()
         written.append(final)
@@ -138,8 +145,7 @@ class Recorder:
                           for f in LEGS_SCHEMA}
         n_points = 2 * n_legs + 1
         self._body_buf = {f.name: np.zeros(batch_samples * n_points,
-                                           dtype=object if f.type == pa.string()
-                                           else f.type.to_pandas_dtype())
+                                           dtype=f.type.to_pandas_dtype())
                           for f in BODY_SCHEMA}
         point = np.array(["T", "C"] * n_legs + ["T"], dtype=object)
         index = np.concatenate([np.repeat(np.arange(1, n_legs + 1), 2), [n_legs + 1]])

@@ -191,10 +191,10 @@ class Simulation:
         """Sense, check, control and record at control step k (time t). False once the
         run has diverged."""
         cfg, world = self.cfg, self.world
-        q, qd, velocity_fraction = world.joint_state()
+        q, qd = world.joint_state()
         pose = forward_kinematics(cfg.robot, q)
         contacts = world.contacts(pose)
-        reason = divergence_reason(q, qd, velocity_fraction, pose, contacts, cfg.robot, cfg.sim)
+        reason = divergence_reason(q, qd, pose, contacts, cfg.robot, cfg.sim)
         snapshot = SensorSnapshot(x_l=pose.x_l, normal_force=contacts.foot, r_c=pose.r_c,
                                   r_l=pose.r_l)
         if reason is None:

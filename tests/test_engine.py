@@ -85,7 +85,7 @@ def test_standing_robot_weight_is_carried_by_its_feet(tmp_path):
         world.set_pose(pose)
         for _ in range(int(1.0 / world.sim.physics_dt)):
             world.step(pose.hip, pose.leg)
-        q, qd, _ = world.joint_state()
+        q, qd = world.joint_state()
         contact = world.contacts(forward_kinematics(robot, q))
     weight = total_mass(robot) * SimConfig().gravity
     assert contact.foot.sum() == pytest.approx(weight, rel=0.02)
@@ -115,7 +115,7 @@ def test_largest_robot_works_and_the_next_one_breaks_the_engine(tmp_path):
         world.set_pose(_standing_pose(robot, 1e-3, 8e-3))
         for _ in range(10):
             world.step(np.zeros(n), np.full(n, 9e-3))
-        q, _, _ = world.joint_state()
+        q, _ = world.joint_state()
         assert q.leg.shape == (n,)
     client = pybullet.connect(pybullet.DIRECT)
     try:

@@ -26,16 +26,22 @@ def _walking(tmp_path, *overrides):
 
 
 def test_kinematics_match_engine_and_robot_stays_in_plane(tmp_path):
+    """Over 1.5 s of walking: every link frame has y = 0 exactly, the numpy kinematics
+    equal the engine's link frames, and no part of the robot ever touches another (foot–
+    foot and body–body collisions are off, though neighbouring strokes overlap in x)."""
     cfg, world, recorder, sim = _walking(tmp_path, "robot.n_legs=8", "seed=4")
     lay = world.layout
     try:
         sim.physics(sim.settle_steps)
         for k in range(1500):                         # 1.5 s of walking
             assert sim.control_step(k, k * cfg.sim.control_dt)
+            robot = world.robot_id
+            assert not pybullet.getContactPoints(bodyA=robot, bodyB=robot,
+                                                 physicsClientId=world.client)
             if k % 50 == 0:
                 frames = world.link_frame_positions()
                 assert np.all(frames[:, 1] == 0.0), "a link left the x–z plane"
-                q, _, _ = world.joint_state()
+                q, _ = world.joint_state()
                 pose = forward_kinematics(cfg.robot, q)
                 seg_links = np.concatenate(([lay.root[2]], lay.pitch))
                 xz = frames[:, [0, 2]] / U.length

@@ -10,8 +10,9 @@ Engine traps at centimetre-to-millimetre scale, and what is done about each:
 - collision margin / contact breaking threshold / "minimum object size ≈ 0.2 units":
   the engine runs in millimetres (see `centipede.units`), and the contact breaking
   threshold is set from the config (default 20 µm, well below the 0.3 mm foot);
-- joint velocity clamp (100 units/s = 0.1 m/s here): raised to ``sim.max_joint_velocity``
-  on every link; reaching it is reported as a divergence by the simulation;
+- joint velocity clamp (100 units/s = 0.1 m/s here): raised to
+  ``sim.max_linear_joint_velocity`` / ``sim.max_angular_joint_velocity``; reaching it is
+  reported as a divergence by the simulation;
 - default link damping (0.04 linear and angular): set to 0, the model's dampers are the
   only dissipation besides contact;
 - motors: every joint's default velocity motor is disabled (force 0) before torques are
@@ -149,10 +150,13 @@ class PybulletWorld:
         self._all = list(range(n_joints))
         pybullet.setJointMotorControlArray(self.robot_id, self._all, pybullet.VELOCITY_CONTROL,
                                            forces=[0.0] * n_joints, physicsClientId=self.client)
-        v_max = self.sim.max_joint_velocity * max(u.velocity, u.angular_velocity)
+        sliding = set(lay.root[:2].tolist()) | set(lay.leg.tolist())
+        v_linear = self.sim.max_linear_joint_velocity * u.velocity
+        v_angular = self.sim.max_angular_joint_velocity * u.angular_velocity
         foot_links = set(lay.leg.tolist())
         for link in range(-1, n_joints):
             friction = r.foot_friction if link in foot_links else r.body_friction
+            v_max = v_linear if link in sliding else v_angular
             pybullet.changeDynamics(self.robot_id, link, linearDamping=0.0, angularDamping=0.0,
                                     jointDamping=0.0, maxJointVelocity=v_max,
                                     lateralFriction=friction, restitution=0.0,
@@ -168,7 +172,7 @@ class PybulletWorld:
         self._stiffness[lay.leg] = r.leg_stiffness * u.linear_stiffness
         self._damping[lay.leg] = r.leg_damping * u.linear_damping
         self._rest = np.zeros(n_joints)
-        self._v_max = v_max
+        self._v_clamps = (v_linear, v_angular)
         self._link_to_foot = {int(j): i for i, j in enumerate(lay.leg)}
         # seg_i link index = its pitch joint (root_pitch for seg_1)
         seg_links = [int(lay.root[2])] + [int(j) for j in lay.pitch]
@@ -204,13 +208,11 @@ class PybulletWorld:
         return (np.fromiter((s[0] for s in states), float, len(states)),
                 np.fromiter((s[1] for s in states), float, len(states)))
 
-    def joint_state(self) -> tuple[JointCoordinates, JointCoordinates, float]:
-        """Joint positions and velocities (SI), and the largest |joint velocity| as a
-        fraction of the engine's velocity clamp."""
+    def joint_state(self) -> tuple[JointCoordinates, JointCoordinates]:
+        """Joint positions and velocities, SI (m, rad; m/s, rad/s)."""
         q, qd = self._read_joints()
         u = self.units.length
-        return (self._from_engine_vector(q, u), self._from_engine_vector(qd, u),
-                float(np.max(np.abs(qd))) / self._v_max)
+        return self._from_engine_vector(q, u), self._from_engine_vector(qd, u)
 
     # -- stepping --------------------------------------------------------------------------
     def step(self, natural_angle: np.ndarray, natural_length: np.ndarray) -> None:
@@ -284,7 +286,7 @@ class PybulletWorld:
         params.update(
             contactBreakingThreshold=self.sim.contact_breaking_threshold * self.units.length,
             enableConeFriction=0,
-            maxJointVelocity=self._v_max,
+            maxJointVelocity={"sliding": self._v_clamps[0], "rotating": self._v_clamps[1]},
             pybullet_api_version=pybullet.getAPIVersion(physicsClientId=self.client),
         )
         return params

@@ -1,0 +1,158 @@
+"""Speed and memory of the simulation loop (a benchmark, not a test).
+
+    .venv/bin/python -m benchmarks.bench_loop [--legs 10 20] [--duration 5] [--repeats 3]
+
+For each N it measures, on the default flat-ground run (median of ``--repeats`` runs,
+each in a fresh process so nothing is shared between them):
+
+- the real-time factor of the whole loop (physics, sensing, controller, recording at
+  the default rate), as `centipede.simulation.run` reports it;
+- the real-time factor of physics alone (spring forces + engine step, the robot
+  standing in its initial state with fixed commands), and of the engine step within it;
+- the split of the loop's time between physics, sensing, controller and recording;
+- the peak resident memory of a 20 s run (``ru_maxrss`` of its process).
+
+Numbers and the machine they were taken on go into benchmarks/README.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _compose(n_legs: int, duration: float):
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from centipede.config import register_configs
+
+    register_configs()
+    with initialize_config_dir(version_base="1.3", config_dir=str(REPO / "conf")):
+        cfg = compose("config", overrides=[f"robot.n_legs={n_legs}", f"sim.duration={duration}"])
+    return OmegaConf.to_object(cfg)
+
+
+def measure_loop(n_legs: int, duration: float) -> dict:
+    """One instrumented run: total RTF and the split of the loop's wall time."""
+    import centipede.simulation as simulation
+
+    timers = {"physics": 0.0, "sensing": 0.0, "controller": 0.0, "recording": 0.0}
+
+    def timed(fn, key):
+        def wrapper(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                timers[key] += time.perf_counter() - t0
+        return wrapper
+
+    original_init = simulation.Simulation.__init__
+
+    def instrumented_init(self, cfg, world, recorder, init):
+        original_init(self, cfg, world, recorder, init)
+        world.step = timed(world.step, "physics")
+        world.joint_state = timed(world.joint_state, "sensing")
+        world.contacts = timed(world.contacts, "sensing")
+        self.controller.step = timed(self.controller.step, "controller")
+        recorder.sample = timed(recorder.sample, "recording")
+        recorder.event_rows = timed(recorder.event_rows, "recording")
+
+    simulation.Simulation.__init__ = instrumented_init
+    simulation.forward_kinematics = timed(simulation.forward_kinematics, "sensing")
+    cfg = _compose(n_legs, duration)
+    with tempfile.TemporaryDirectory() as tmp:
+        summary = simulation.run(cfg, Path(tmp))
+    loop_total = sum(timers.values())
+    return {"rtf": summary["real_time_factor"], "status": summary["status"],
+            "split": {k: v / loop_total for k, v in timers.items()}}
+
+
+def measure_physics(n_legs: int, duration: float) -> dict:
+    """Physics alone: the same world stepped with fixed commands, no sensing/control."""
+    import pybullet
+
+    from centipede.engine import PybulletWorld
+    from centipede.initial_state import random_initial_state
+    from terrains import build_terrain
+
+    cfg = _compose(n_legs, duration)
+    terrain = build_terrain(cfg.terrain)
+    init = random_initial_state(cfg.robot, cfg.controller, terrain, np.random.default_rng(0),
+                                cfg.sim.initial_clearance)
+    steps = int(round(duration / cfg.sim.physics_dt))
+    engine_step = pybullet.stepSimulation
+    in_engine = [0.0]
+
+    def timed_step(**kwargs):
+        t0 = time.perf_counter()
+        engine_step(**kwargs)
+        in_engine[0] += time.perf_counter() - t0
+
+    pybullet.stepSimulation = timed_step   # this process only: it exits after measuring
+    with tempfile.TemporaryDirectory() as tmp, \
+            PybulletWorld(cfg.robot, cfg.sim, terrain, Path(tmp) / "r.urdf") as world:
+        world.set_pose(init.pose)
+        angle, length = init.pose.hip, init.natural_length
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            world.step(angle, length)
+        springs_and_step = time.perf_counter() - t0
+    return {"rtf_physics": duration / springs_and_step,
+            "rtf_engine_step": duration / in_engine[0]}
+
+
+def _child(kind: str, n_legs: int, duration: float) -> dict:
+    """Run one measurement in a fresh interpreter; add its peak RSS (MB)."""
+    code = ("import json, resource, sys; from benchmarks.bench_loop import measure_loop, "
+            f"measure_physics; r = measure_{kind}({n_legs}, {duration}); "
+            "r['peak_rss_mb'] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024; "
+            "print(json.dumps(r))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True,
+                         text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--legs", type=int, nargs="+", default=[10, 20])
+    ap.add_argument("--duration", type=float, default=5.0, help="simulated s per speed run")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--memory-duration", type=float, default=20.0)
+    args = ap.parse_args()
+    print(f"machine: {platform.processor() or platform.machine()}, "
+          f"{platform.python_implementation()} {platform.python_version()}")
+    rows = []
+    for n in args.legs:
+        loops = [_child("loop", n, args.duration) for _ in range(args.repeats)]
+        phys = [_child("physics", n, args.duration) for _ in range(args.repeats)]
+        memory = _child("loop", n, args.memory_duration)
+        rtf = statistics.median(r["rtf"] for r in loops)
+        rtf_phys = statistics.median(r["rtf_physics"] for r in phys)
+        rtf_step = statistics.median(r["rtf_engine_step"] for r in phys)
+        split = {k: statistics.median(r["split"][k] for r in loops) for k in loops[0]["split"]}
+        rows.append((n, rtf, rtf_phys, rtf_step, rtf_phys / rtf, split, memory["peak_rss_mb"],
+                     memory["rtf"]))
+    print("\n| N | loop RTF | physics-only RTF | engine-step RTF | loop/physics time | "
+          "physics | sensing | controller | recording | peak RSS, 20 s run |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for n, rtf, rp, rs, ratio, split, mem, _ in rows:
+        print(f"| {n} | {rtf:.3f} | {rp:.3f} | {rs:.3f} | {ratio:.2f} | "
+              f"{split['physics']:.0%} | {split['sensing']:.0%} | {split['controller']:.0%} | "
+              f"{split['recording']:.0%} | {mem:.0f} MB |")
+
+
+if __name__ == "__main__":
+    main()
