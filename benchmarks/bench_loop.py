@@ -61,8 +61,8 @@ def measure_loop(n_legs: int, duration: float) -> dict:
 
     original_init = simulation.Simulation.__init__
 
-    def instrumented_init(self, cfg, world, recorder, init):
-        original_init(self, cfg, world, recorder, init)
+    def instrumented_init(self, cfg, world, recorder, init, terrain):
+        original_init(self, cfg, world, recorder, init, terrain)
         world.step = timed(world.step, "physics")
         world.joint_state = timed(world.joint_state, "sensing")
         world.contacts = timed(world.contacts, "sensing")

@@ -6,8 +6,8 @@ MODEL.md §2 leaves these to us ("plausible centipede-scale values").
 
 Scale of the default robot: 20 segments of 4 mm (Table 1) make an 80 mm body, the size
 of a *Scolopendra* of a few grams. Masses are split 60 mg at each leg base C, 30 mg at
-each pitch joint T and 20 mg in each foot: 2.2 g in all. The default gait keeps about 8
-legs down, each carrying ≈ 2.7 mN, seven times the paper's contact threshold
+each pitch joint T and 20 mg in each foot: 2.2 g in all. The default gait keeps about 6
+legs down, each carrying ≈ 3.7 mN, nine times the paper's contact threshold
 N_contact = 0.4 mN: contact is sensed with a margin.
 """
 
@@ -18,6 +18,10 @@ from dataclasses import dataclass, field, fields
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
+
+from centipede.errors import ConfigError
+from terrains.config import BumpsConfig, GapsConfig, ScaffoldConfig, TerrainConfig
+from terrains.scenarios import validate_terrain
 
 #: PyBullet sizes its shared-memory state commands by MAX_DEGREE_OF_FREEDOM = 128:
 #: measured with this robot, 41 legs (125 joints) work and 42 legs (128 joints) make
@@ -52,12 +56,14 @@ class RobotConfig:
     #: Physical range of the leg-base angle either side of the body normal (rad); the
     #: natural angle is clamped to it. 1.0 rad ≈ 57°, beyond the 35° the stroke needs.
     hip_angle_limit: float = 1.0
-    #: Linear RTS stiffness of a leg (N/m). 5 N/m: a support leg's 2.7 mN compress it by
-    #: ≈ 0.5 mm (6 % of its length), enough for ≈ 8 legs to share the load on flat
-    #: ground. Stiffer legs (20 N/m) give fewer support legs and a bouncing start.
-    leg_stiffness: float = 5.0
-    #: Linear damper of a leg (N·s/m). With ≈ 8 legs down the body's vertical mode is
-    #: critically damped (8c ≈ 2√(8k·M)); c·dt/m_foot = 0.8 keeps the explicit step stable.
+    #: Linear RTS stiffness of a leg (N/m). 7 N/m: a support leg's ≈ 3.7 mN compress it
+    #: by ≈ 0.5 mm (6 % of its length), so ≈ 6 legs share the load on flat ground and the
+    #: swing foot keeps ≈ 1 mm of clearance (β − sag). Softer legs (5 N/m) put 8 legs down
+    #: but sag into the swing clearance (gaps and bumps then trap the feet); stiffer ones
+    #: (20 N/m) bounce at the start.
+    leg_stiffness: float = 7.0
+    #: Linear damper of a leg (N·s/m). With ≈ 6 legs down the body's vertical mode is
+    #: damped at ζ ≈ 0.8 (6c vs 2√(6k·M)); c·dt/m_foot = 0.8 keeps the explicit step stable.
     leg_damping: float = 8.0e-2
     #: Rotational RTS stiffness at the leg base (N·m/rad). A 2 mN friction force on an
     #: 8 mm leg (16 µN·m) deflects it by 0.02 rad.
@@ -107,29 +113,14 @@ class ControllerConfig:
     #: ±35° from the normal (asin(4.6/8)), a centipede-like leg angle.
     l_bar: float = 8.0e-3
     #: β, stroke modulation of the stance length (m). The stance foot is pressed
-    #: β = 1 mm deeper than the swing arc at mid-stroke (sign: MODEL.md §5, see
-    #: `centipede.controller`), twice the ≈ 0.5 mm load sag of a support leg, so the
-    #: swing foot clears the ground at mid-stroke.
-    beta: float = 1.0e-3
+    #: β = 1.5 mm deeper than the swing arc at mid-stroke (sign: MODEL.md §5, see
+    #: `centipede.controller`), three times the ≈ 0.5 mm load sag of a support leg, so
+    #: the swing foot clears the ground by ≈ 1 mm: enough to step onto 1 mm blocks
+    #: (measured; with β = 1 mm the robot stalls at 0.5 mm blocks and 2 mm cracks).
+    beta: float = 1.5e-3
     #: Guard of the P=2 inverse kinematics: |cos φ| is floored at this value so the
     #: commanded length stays finite when the leg turns perpendicular to the body.
     cos_phi_min: float = 0.1
-
-
-@dataclass
-class TerrainConfig:
-    """Ground of the run. This issue needs only flat ground."""
-
-    #: Scenario name (the config group option).
-    name: str = "flat"
-    #: Where the ground starts, relative to the head's initial position (m).
-    x_start: float = -0.2
-    #: Where the ground ends (m). 2 m is twice 20 s of walking at 45 mm/s.
-    x_end: float = 2.0
-    #: Height of the ground's top surface (m).
-    top: float = 0.0
-    #: Thickness of a ground box (m); only needs to exceed any penetration.
-    thickness: float = 0.01
 
 
 @dataclass
@@ -175,20 +166,13 @@ class RunConfig:
 
     robot: RobotConfig = field(default_factory=RobotConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
-    terrain: TerrainConfig = field(default_factory=TerrainConfig)
+    #: One of the scenario schemas of `terrains.config` (each its own dataclass).
+    terrain: Any = field(default_factory=TerrainConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     #: Seed of every source of randomness in the run.
     seed: int = 0
-
-
-class ConfigError(ValueError):
-    """An invalid configuration. The message names the field, the value and the range."""
-
-    def __init__(self, field_name: str, value: Any, allowed: str) -> None:
-        self.field_name = field_name
-        self.value = value
-        self.allowed = allowed
-        super().__init__(f"invalid config: {field_name} = {value!r}; allowed: {allowed}")
+    #: Write the run's HTML report (report/index.html in the run directory) at the end.
+    report: bool = False
 
 
 def robot_dof(n_legs: int) -> int:
@@ -275,14 +259,6 @@ def validate(cfg: RunConfig) -> None:
                           f"{c.l_bar * math.sin(r.hip_angle_limit)!r} (the leg must reach "
                           f"its stroke limits)")
 
-    if t.name != "flat":
-        raise ConfigError("terrain.name", t.name, "'flat'")
-    if not (t.x_end > t.x_start):
-        raise ConfigError("terrain.x_end", t.x_end, f"> terrain.x_start = {t.x_start!r}")
-    if not (t.x_start < 0.0):
-        raise ConfigError("terrain.x_start", t.x_start, "< 0 (the robot starts at x = 0)")
-    _positive("terrain.thickness", t.thickness)
-
     for name in ("duration", "physics_dt", "control_dt", "record_dt", "gravity",
                  "contact_breaking_threshold", "max_linear_joint_velocity",
                  "max_angular_joint_velocity", "max_penetration"):
@@ -298,6 +274,12 @@ def validate(cfg: RunConfig) -> None:
                               f"a whole multiple of sim.physics_dt = {s.physics_dt!r}")
     if s.duration < s.record_dt:
         raise ConfigError("sim.duration", s.duration, f"≥ sim.record_dt = {s.record_dt!r}")
+    body_length = r.n_legs * (r.t_to_c + r.c_to_t)
+    if not (t.x_start < -body_length):
+        raise ConfigError("terrain.x_start", t.x_start,
+                          f"< −(body length) = {-body_length!r} (the robot starts with its "
+                          f"head at x = 0)")
+    validate_terrain(t, s.duration)
     if not (0 <= cfg.seed < 2**32):
         raise ConfigError("seed", cfg.seed, "an integer in [0, 2**32)")
 
@@ -305,14 +287,19 @@ def validate(cfg: RunConfig) -> None:
 def register_configs() -> None:
     """Register the schemas in Hydra's ConfigStore.
 
-    Each yaml in ``conf/<group>/`` names its schema (``<group>_schema``) first in its
-    defaults list, so a misspelt key or a wrong type is refused when Hydra composes.
+    Each yaml in ``conf/<group>/`` names its schema first in its defaults list, so a
+    misspelt key or a wrong type is refused when Hydra composes. Terrain scenarios have
+    a schema each (``flat_schema``, ``scaffold_schema``, ``gaps_schema``,
+    ``bumps_schema``).
     """
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     cs.store(group="robot", name="robot_schema", node=RobotConfig)
     cs.store(group="controller", name="controller_schema", node=ControllerConfig)
-    cs.store(group="terrain", name="terrain_schema", node=TerrainConfig)
+    cs.store(group="terrain", name="flat_schema", node=TerrainConfig)
+    cs.store(group="terrain", name="scaffold_schema", node=ScaffoldConfig)
+    cs.store(group="terrain", name="gaps_schema", node=GapsConfig)
+    cs.store(group="terrain", name="bumps_schema", node=BumpsConfig)
     cs.store(group="sim", name="sim_schema", node=SimConfig)
 
 
@@ -330,7 +317,6 @@ __all__ = [
     "RobotConfig",
     "RunConfig",
     "SimConfig",
-    "TerrainConfig",
     "as_dict",
     "max_legs",
     "register_configs",

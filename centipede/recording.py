@@ -63,7 +63,17 @@ EVENTS_SCHEMA = pa.schema([
 ])
 
 
-SCHEMAS = {"legs": LEGS_SCHEMA, "body": BODY_SCHEMA, "events": EVENTS_SCHEMA}
+TERRAIN_EVENTS_SCHEMA = pa.schema([
+    ("t", pa.float64()),            # s
+    ("event", pa.string()),         # "remove" or "restore"
+    ("piece", pa.string()),         # name of the ground piece (manifest terrain_layout)
+    ("x_start", pa.float64()),      # m, the piece's extent
+    ("x_end", pa.float64()),        # m
+    ("top", pa.float64()),          # m, the piece's top (where it came back, for "restore")
+])
+
+SCHEMAS = {"legs": LEGS_SCHEMA, "body": BODY_SCHEMA, "events": EVENTS_SCHEMA,
+           "terrain_events": TERRAIN_EVENTS_SCHEMA}
 
 
 def _atomic_parquet(table: pa.Table, path: Path) -> None:
@@ -140,6 +150,7 @@ class Recorder:
         self.legs = TableStream(directory, "legs", LEGS_SCHEMA)
         self.body = TableStream(directory, "body", BODY_SCHEMA)
         self.events = TableStream(directory, "events", EVENTS_SCHEMA)
+        self.terrain_events = TableStream(directory, "terrain_events", TERRAIN_EVENTS_SCHEMA)
         self._legs_buf = {f.name: np.zeros(batch_samples * n_legs,
                                            dtype=f.type.to_pandas_dtype())
                           for f in LEGS_SCHEMA}
@@ -181,6 +192,12 @@ class Recorder:
         if len(columns["t"]):
             self._events.append(columns)
 
+    def terrain_event(self, t: float, event: str, piece: str, x_start: float,
+                      x_end: float, top: float) -> None:
+        """A terrain event, written at once (they are few and matter)."""
+        self.terrain_events.write({"t": [t], "event": [event], "piece": [piece],
+                                   "x_start": [x_start], "x_end": [x_end], "top": [top]})
+
     def flush(self) -> None:
         """Write every buffered sample and event to the streams."""
         k = self._k
@@ -195,7 +212,7 @@ class Recorder:
             self._events = []
 
     def close(self) -> None:
-        """Flush and finalise all three tables as Parquet."""
+        """Flush and finalise every table as Parquet."""
         self.flush()
-        for stream in (self.legs, self.body, self.events):
+        for stream in (self.legs, self.body, self.events, self.terrain_events):
             stream.close()

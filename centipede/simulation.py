@@ -11,6 +11,9 @@ pose → contact forces), checks for divergence, runs the controller and takes i
 commands; every ``sim.record_dt`` it records a sample; between control steps it advances
 the physics ``control_dt / physics_dt`` times, integrating the natural angles.
 
+At the end, the recorded files are analysed (`centipede.analysis`): the metrics join
+``summary.json`` and their time series go to ``metrics.parquet``.
+
 Outcomes, in ``summary.json`` and ``manifest.json``:
 ``ok``; ``diverged`` (a check of `centipede.divergence` failed: the run stops, the state
 at that instant is recorded, the reason and time are given); ``interrupted`` (SIGINT or
@@ -24,22 +27,25 @@ import logging
 import signal
 import time
 import traceback
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from centipede.actuators import LegActuators
+from centipede.analysis import write_metrics
 from centipede.config import RunConfig, as_dict, validate
-from centipede.controller import RULES, ControlOutput, ReflexController, SensorSnapshot
+from centipede.controller import RULES, ControlOutput, Phase, ReflexController, SensorSnapshot
 from centipede.divergence import divergence_reason
 from centipede.engine import PybulletWorld
 from centipede.initial_state import InitialState, random_initial_state
-from centipede.kinematics import forward_kinematics
+from centipede.kinematics import BodyPose, forward_kinematics
 from centipede.manifest import UNITS, git_commit, host, now_iso, package_versions, write_json
 from centipede.recording import Recorder
 from centipede.summary import summarize_files
 from terrains import build_terrain
+from terrains.model import RESTORE, EventSchedule, Terrain, restored_top
 
 log = logging.getLogger(__name__)
 
@@ -73,8 +79,9 @@ def run(cfg: RunConfig, out_dir: Path) -> dict[str, Any]:
         "units": UNITS,
         "wall_clock_start": now_iso(),
     }
-    terrain = build_terrain(cfg.terrain)
+    terrain = build_terrain(cfg.terrain, cfg.seed)
     manifest["terrain_layout"] = terrain.layout()
+    manifest["terrain_events"] = [asdict(e) for e in terrain.events]
     write_json(out_dir / "manifest.json", manifest)
 
     previous_handler = None
@@ -96,7 +103,7 @@ def run(cfg: RunConfig, out_dir: Path) -> dict[str, Any]:
         manifest["physics_engine_parameters"] = world.engine_parameters()
         write_json(out_dir / "manifest.json", manifest)
         recorder = Recorder(out_dir, cfg.robot.n_legs, _BATCH_SAMPLES)
-        sim = Simulation(cfg, world, recorder, init)
+        sim = Simulation(cfg, world, recorder, init, terrain)
         loop_wall = sim.run()
         outcome.update(sim.outcome)
         outcome["real_time_factor"] = sim.simulated / loop_wall if loop_wall > 0 else None
@@ -125,11 +132,19 @@ def _finish(out_dir: Path, manifest: dict[str, Any], outcome: dict[str, Any],
                                "t_stop": outcome["t_stop"]}
     if recorded:
         summary.update(summarize_files(out_dir))
+    summary["terrain_events_pending"] = outcome.get("terrain_events_pending", [])
     summary["wall_time"] = wall
     summary["real_time_factor"] = outcome.get("real_time_factor")
     if "traceback" in outcome:
         summary["traceback"] = outcome["traceback"]
     write_json(out_dir / "summary.json", summary)
+    if recorded:
+        try:
+            summary.update(write_metrics(out_dir))
+        except Exception as exc:  # the run's own files stay complete either way
+            log.exception("analysis of %s failed", out_dir)
+            summary["metric_warnings"] = [f"analysis failed: {type(exc).__name__}: {exc}"]
+            write_json(out_dir / "summary.json", summary)
     manifest.update(status=outcome["status"], reason=outcome["reason"],
                     wall_clock_end=now_iso())
     write_json(out_dir / "manifest.json", manifest)
@@ -144,7 +159,7 @@ class Simulation:
     """
 
     def __init__(self, cfg: RunConfig, world: PybulletWorld, recorder: Recorder,
-                 init: InitialState) -> None:
+                 init: InitialState, terrain: Terrain) -> None:
         self.cfg, self.world, self.recorder = cfg, world, recorder
         s = cfg.sim
         self.steps_per_control = round(s.control_dt / s.physics_dt)
@@ -156,6 +171,10 @@ class Simulation:
         self.controller = ReflexController(cfg.controller, cfg.robot.n_legs,
                                            cfg.robot.leg_length_min, cfg.robot.leg_length_max,
                                            init.phase)
+        self.terrain = terrain
+        self.schedule = EventSchedule(terrain.events)
+        #: Wait flags X of the last control step (which legs rest, for the terrain).
+        self.waiting = np.zeros(cfg.robot.n_legs, dtype=bool)
         self.outcome: dict[str, Any] = {"status": "ok", "reason": None, "t_stop": None}
         self.simulated = 0.0
 
@@ -185,20 +204,43 @@ class Simulation:
                          self.cfg.sim.duration, 100 * k / self.n_control,
                          self.simulated / (time.perf_counter() - start))
             self.physics(self.steps_per_control)
+        self.outcome["terrain_events_pending"] = [
+            asdict(self.terrain.events[i]) for i in self.schedule.pending()]
+        if self.outcome["terrain_events_pending"]:
+            log.warning("terrain events that never fired: %s",
+                        self.outcome["terrain_events_pending"])
         return time.perf_counter() - start
 
+    def _terrain_events(self, t: float, pose: BodyPose) -> None:
+        for i in self.schedule.due(t, float(pose.r_t[0, 0])):
+            event = self.terrain.events[i]
+            piece = self.terrain.piece(event.piece)
+            if event.action == RESTORE:
+                top = restored_top(piece, event, pose.r_l, self.waiting,
+                                   self.cfg.robot.foot_radius)
+                self.world.restore_piece(piece.name, top)
+            else:
+                top = piece.top
+                self.world.remove_piece(piece.name)
+            self.recorder.terrain_event(t, event.action, piece.name, piece.x_start,
+                                        piece.x_end, top)
+            log.info("t = %.3f s: terrain event %s %s [%.4f, %.4f] m, top %.5f m", t,
+                     event.action, piece.name, piece.x_start, piece.x_end, top)
+
     def control_step(self, k: int, t: float) -> bool:
-        """Sense, check, control and record at control step k (time t). False once the
-        run has diverged."""
+        """Sense, check, fire due terrain events, control and record at control step k
+        (time t). False once the run has diverged."""
         cfg, world = self.cfg, self.world
         q, qd = world.joint_state()
         pose = forward_kinematics(cfg.robot, q)
+        self._terrain_events(t, pose)
         contacts = world.contacts(pose)
         reason = divergence_reason(q, qd, pose, contacts, cfg.robot, cfg.sim)
         snapshot = SensorSnapshot(x_l=pose.x_l, normal_force=contacts.foot, r_c=pose.r_c,
                                   r_l=pose.r_l)
         if reason is None:
             out = self.controller.step(snapshot)
+            self.waiting = out.wait & (out.phase == Phase.SWING)
             self.actuators.command(out.angular_velocity, out.length)
             self._record_events(t, out, pose)
         else:

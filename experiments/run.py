@@ -5,6 +5,7 @@ Examples::
     python -m experiments.run
     python -m experiments.run robot.n_legs=12 sim.duration=8 seed=3
     python -m experiments.run -m seed=0,1,2
+    python -m experiments.run report=true        # also write report/index.html
 
 The run directory is Hydra's output directory (under ``results/``). Exit codes: 0 when
 the run finished (status "ok" or "diverged": both are results, the summary says which),
@@ -42,6 +43,10 @@ def main(cfg: DictConfig) -> dict:
              summary.get("distance") or 0.0, summary.get("real_time_factor") or 0.0, out_dir)
     if summary["status"] != "ok":
         log.warning("run %s: %s", summary["status"], summary["reason"])
+    if run_cfg.report:
+        from centipede.report import write_report  # matplotlib only when asked for
+
+        log.info("report: %s", write_report(out_dir))
     return summary
 
 

@@ -7,12 +7,13 @@ import numpy as np
 import pybullet
 import pytest
 
-from centipede.config import RobotConfig, SimConfig, TerrainConfig, max_legs
+from centipede.config import RobotConfig, SimConfig, max_legs
 from centipede.engine import PybulletWorld, UnstableStepError
 from centipede.engine.urdf import robot_urdf, total_mass
 from centipede.kinematics import JointCoordinates, forward_kinematics
 from centipede.units import ENGINE_UNITS as U
 from terrains import build_terrain
+from terrains.config import TerrainConfig
 
 
 def make_world(tmp_path, robot=None, sim=None, terrain=None) -> PybulletWorld:

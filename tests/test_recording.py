@@ -23,7 +23,8 @@ def test_closed_recorder_leaves_only_parquet(tmp_path):
         rec.sample(k * 0.01, _legs_columns(3, k), np.zeros((7, 2)), np.zeros(7))
     rec.close()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["body.parquet", "events.parquet",
-                                                         "legs.parquet"]
+                                                         "legs.parquet",
+                                                         "terrain_events.parquet"]
     legs = pq.read_table(tmp_path / "legs.parquet").to_pandas()
     assert len(legs) == 30 and list(legs["leg"][:3]) == [1, 2, 3]
     np.testing.assert_allclose(legs["t"].unique(), np.arange(10) * 0.01)
@@ -44,7 +45,8 @@ def test_killed_run_is_recovered_up_to_its_last_batch(tmp_path):
     rec.close()
     assert not list(killed.glob("*.parquet"))
     written = recover_partial(killed)
-    assert {p.name for p in written} == {"legs.parquet", "body.parquet", "events.parquet"}
+    assert {p.name for p in written} == {"legs.parquet", "body.parquet", "events.parquet",
+                                         "terrain_events.parquet"}
     legs = pq.read_table(killed / "legs.parquet").to_pandas()
     assert len(legs) == 10 * 2
     assert not list(killed.glob(f"*{PARTIAL_SUFFIX}"))

@@ -31,7 +31,8 @@ def cli_run(tmp_path_factory):
 def test_run_directory_holds_the_documented_files(cli_run):
     names = sorted(p.name for p in cli_run.iterdir() if not p.name.startswith("."))
     assert names == ["body.parquet", "events.parquet", "legs.parquet", "manifest.json",
-                     "robot.urdf", "run.log", "summary.json"]
+                     "metrics.parquet", "robot.urdf", "run.log", "summary.json",
+                     "terrain_events.parquet"]
     assert pq.read_schema(cli_run / "legs.parquet").remove_metadata() == LEGS_SCHEMA
     assert pq.read_schema(cli_run / "body.parquet").remove_metadata() == BODY_SCHEMA
     assert pq.read_schema(cli_run / "events.parquet").remove_metadata() == EVENTS_SCHEMA

@@ -22,7 +22,7 @@ def _walking(tmp_path, *overrides):
     world = PybulletWorld(cfg.robot, cfg.sim, terrain, tmp_path / "robot.urdf")
     world.set_pose(init.pose)
     recorder = Recorder(tmp_path, cfg.robot.n_legs, 100)
-    return cfg, world, recorder, Simulation(cfg, world, recorder, init)
+    return cfg, world, recorder, Simulation(cfg, world, recorder, init, terrain)
 
 
 def test_kinematics_match_engine_and_robot_stays_in_plane(tmp_path):

@@ -44,6 +44,8 @@ from terrains.model import Terrain
 #: Half-width of the ground boxes across the plane (m); any value > 0 works for a
 #: planar robot whose every point has y = 0.
 GROUND_HALF_WIDTH = 0.01
+#: Bullet's collision filter of static bodies: group StaticFilter, mask All ^ Static.
+_STATIC_GROUP, _STATIC_MASK = 2, -1 ^ 2
 
 
 class UnstableStepError(RuntimeError):
@@ -128,9 +130,10 @@ class PybulletWorld:
             physicsClientId=self.client,
         )
 
-    def _build_terrain(self, terrain: Terrain) -> list[int]:
+    def _build_terrain(self, terrain: Terrain) -> dict[str, int]:
+        """Create every piece now, absent ones with their collisions off."""
         u = self.units.length
-        ids = []
+        ids = {}
         for piece in terrain.pieces:
             half = [0.5 * piece.length * u, GROUND_HALF_WIDTH * u, 0.5 * piece.thickness * u]
             shape = pybullet.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half,
@@ -141,8 +144,30 @@ class PybulletWorld:
                                             physicsClientId=self.client)
             pybullet.changeDynamics(body, -1, lateralFriction=1.0, restitution=0.0,
                                     physicsClientId=self.client)
-            ids.append(body)
+            ids[piece.name] = body
+        self._pieces = {piece.name: piece for piece in terrain.pieces}
+        for piece in terrain.pieces:
+            if not piece.present:
+                self._filter(ids[piece.name], False)
         return ids
+
+    def _filter(self, body: int, collide: bool) -> None:
+        group, mask = (_STATIC_GROUP, _STATIC_MASK) if collide else (0, 0)
+        pybullet.setCollisionFilterGroupMask(body, -1, group, mask, physicsClientId=self.client)
+
+    def remove_piece(self, name: str) -> None:
+        """Switch a ground piece's collisions off. The body stays in the engine, so ids
+        and the engine's object order never change."""
+        self._filter(self.ground_ids[name], False)
+
+    def restore_piece(self, name: str, top: float) -> None:
+        """Switch a piece's collisions back on (Bullet's own filter for static bodies:
+        group StaticFilter = 2, mask AllFilter ^ StaticFilter), its top at ``top`` (m)."""
+        piece, body, u = self._pieces[name], self.ground_ids[name], self.units.length
+        centre = [0.5 * (piece.x_start + piece.x_end) * u, 0.0, (top - 0.5 * piece.thickness) * u]
+        pybullet.resetBasePositionAndOrientation(body, centre, [0.0, 0.0, 0.0, 1.0],
+                                                 physicsClientId=self.client)
+        self._filter(body, True)
 
     def _configure_robot(self) -> None:
         r, u, lay = self.robot, self.units, self.layout

@@ -1,4 +1,3 @@
-# Level ground (centipede/config.py, TerrainConfig).
+# Level ground (terrains/config.py, TerrainConfig).
 defaults:
-  - terrain_schema
-name: flat
+  - flat_schema

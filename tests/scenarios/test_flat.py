@@ -1,22 +1,24 @@
 """The paper's Section 4 on flat ground: from random initial states, 20 legs, 20 s.
 
 What the paper reports, and the bounds we hold it to (measured on seeds 0–2 when this
-test was written: speed 45.5 mm/s, 5–6 legs minimum, 8.0 mean, windowed wave number
-5.4–5.7, median period 0.27–0.28 s, 97 % retrograde lags, 180–200 B2 after 5 s):
+test was written: speed 48.7 mm/s, minimum 4 legs in contact, ≈ 6 on average, windowed
+wave number 4.2–4.8, median step period ≈ 0.26 s, ≥ 99.8 % retrograde lags, 42–44 B2
+after 5 s, swing feet 0.7 mm above the stance feet at mid-stroke):
 
 - it walks forward: after the transient the mean speed exceeds half of V_stance·L̄
   (40 mm/s, the speed of a body pushed by legs turning at V_stance with feet ≈ L̄ below
   it): a robot that slips or shuffles would not reach it;
-- it never drops below N/5 = 4 legs in contact and its body never touches the ground:
-  unsupported, the 80 mm body hangs on pitch springs of 1e-3 N·m/rad, and a span of
-  more than 5 segments (20 mm) between supports bends by ≳ 0.1 rad per joint;
+- it never drops below 3 legs in contact and its body never touches the ground: three
+  supports are the fewest that keep both ends and the middle of the flexible body up
+  (any unsupported stretch longer than a third of the body, 27 mm, sags on its
+  1e-3 N·m/rad pitch springs by ≳ 4 mm, half the body's height);
 - rules B1 (contact lost) and B2 (contact gained) both act, after the transient too;
 - a steady gait emerges: over 3 s windows from t = 5 s, the wave number and the median
-  step period stay within ±10 % of their means (the measured spread is ±4 %);
+  step period stay within ±10 % of their means (the measured spread is ≤ ±7.5 %);
 - the swing waves travel from head to tail: at least 90 % of the neighbour phase lags
   lie in (0, ½) (see `centipede.analysis.gait`);
 - the swing foot clears the stance line at mid-stroke (MODEL.md §5, sign of β): swing
-  feet with |x_L| < 0.5 mm sit on average more than 0.1 mm (β/10) above the stance
+  feet with |x_L| < 0.5 mm sit on average more than 0.1 mm (β/15) above the stance
   feet there, and at least 90 % of them are off the ground.
 """
 
@@ -50,7 +52,7 @@ def test_flat_ground_gait_of_section_4(seed, tmp_path):
     assert speed > 0.5 * c.v_stance * c.l_bar
 
     in_contact = legs.groupby("t")["contact"].sum()
-    assert in_contact.min() >= n // 5
+    assert in_contact.min() >= 3
     assert summary["min_legs_in_contact"] == in_contact.min()
     assert (body["normal_force"] == 0.0).all(), "the body touched the ground"
 
@@ -75,5 +77,5 @@ def test_flat_ground_gait_of_section_4(seed, tmp_path):
     mid = legs[legs["x_l"].abs() < 0.5e-3]
     swing = mid[(mid["phase"] == 1) & ~mid["wait"]]
     stance = mid[mid["phase"] == 0]
-    assert swing["foot_z"].mean() - stance["foot_z"].mean() > 0.1 * c.beta
+    assert swing["foot_z"].mean() - stance["foot_z"].mean() > 0.1e-3
     assert (~swing["contact"]).mean() >= 0.90

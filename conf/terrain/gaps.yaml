@@ -1,0 +1,4 @@
+# Static holes in the ground (terrains/config.py, GapsConfig).
+defaults:
+  - gaps_schema
+name: gaps

@@ -1,0 +1,35 @@
+"""Static gaps (real holes, a floor 20 mm down that no leg can reach).
+
+Finding (20 legs, default robot, gap starting at x = 0.10 m, seeds 0–3): gaps of 4 and
+8 mm (5 % and 10 % of the 80 mm body) are crossed on every seed; 12 mm on 2 of 4; 16 mm
+on none. What stops the robot: with nothing under the front legs the head sags, a foot
+swinging at L̄ then meets the far wall of the hole below its edge, the wall's push
+reads as ground (N_i is the normal force, whatever its direction), and the legs behind
+follow that foot into the hole (C1: "the leg in front stands"). The 8 mm gap is held as
+the width the default robot must cross.
+
+Bounds: the whole body gets past the gap within the run (7.5 s: the tail has ≈ 0.2 m
+to go at ≈ 48 mm/s, with the ≈ 1 s start and the crossing itself to spare); nothing
+falls in — no body point ever touches any ground and no foot gets within 10 mm of the
+gap's floor; never fewer than 3 legs in contact: three supports are the fewest that
+keep both ends and the middle of the flexible body up (measured minimum: 3–4).
+"""
+
+import pytest
+
+from scenarios.scenario_runs import run_scenario
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("width, seed", [(0.004, 0), (0.004, 1),
+                                         (0.008, 0), (0.008, 1), (0.008, 2), (0.008, 3)])
+def test_robot_crosses_gap(width, seed, tmp_path):
+    rec = run_scenario(tmp_path, "terrain=gaps", f"terrain.widths=[{width}]",
+                       "sim.duration=7.5", f"seed={seed}")
+    floor = rec.piece("gap_1_floor")
+    assert floor["x_end"] - floor["x_start"] == pytest.approx(width)
+    assert rec.time_tail_passes(floor["x_end"]) is not None, "the robot did not cross"
+    assert (rec.body["normal_force"] == 0.0).all(), "the body touched the ground"
+    over = rec.legs["foot_x"].between(floor["x_start"], floor["x_end"])
+    assert rec.legs.loc[over, "foot_z"].min() > floor["top"] + 0.010
+    assert rec.legs.groupby("t")["contact"].sum().min() >= 3

@@ -1,0 +1,126 @@
+"""The paper's behavioural experiments (Section 2, Fig. 2–3) on the simulated robot.
+
+Both scenarios remove a 16 mm piece of ground under legs 7–10 of the 20-leg robot when
+its head reaches x = 0.09 m (t ≈ 1.9 s, in steady gait); the appearing scaffold puts it
+back 0.5 s later, brought up to the lowest leg waiting over it.
+
+Bounds (measured when written, seeds 0–2, in brackets):
+- a stance leg that loses the ground gives it up by B1 within 0.1 s: from x_AEP, the
+  farthest a stance foot can be ahead of x_lost, it reaches x_lost after
+  (4.6 − 1.38) mm / (V_stance·L̄ ≈ 42 mm/s) ≈ 77 ms [0–11 ms];
+- every leg that swings over the gap while the leg in front is off the ground and its
+  foot is past x_wait waits: X, commanded angular velocity 0, held at the swing length
+  L̄ (lifted), no force on its foot [100–500 such samples a run, none otherwise];
+- legs ahead of the gap keep stepping: legs 1–3 touch down on solid ground at least
+  twice in the second after the removal (flat-ground period 0.26 s: ≈ 4 steps);
+- the body never touches the floor of the gap, nor any ground, and no foot gets near
+  the floor (20 mm down; the lowest foot over the gap is 2–4 mm down);
+- when the piece comes back, the legs waiting over it become support legs within one
+  flat-ground step period (0.26 s, the paper's "about one step cycle") [≤ 70 ms],
+  most of them by B2 [8 of 9 legs; the one that was highest follows its front leg
+  C1 → C3 instead];
+- the legs behind then follow the new contact points: every C3 touchdown on the
+  restored piece lies within 1 mm of the latest touchdown of the leg in front. The
+  follower descends for ≈ 15 ms while the body walks on at ≈ 45 mm/s (0.7 mm), and
+  its springs lag a little [|error| ≤ 0.6 mm].
+"""
+
+import numpy as np
+import pytest
+
+from scenarios.scenario_runs import run_scenario
+
+FLAT_PERIOD = 0.26  # s, median step period on flat ground (tests/scenarios/test_flat.py)
+
+
+def _over(frame, piece):
+    return frame["foot_x"].between(piece["x_start"], piece["x_end"])
+
+
+def _front_force(legs):
+    """N of the leg in front, per row (NaN for the head)."""
+    force = legs.pivot(index="t", columns="leg", values="normal_force")
+    front = force.shift(1, axis=1).stack().rename("front_force")
+    return legs.join(front, on=["t", "leg"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1])
+def test_disappearing_scaffold(seed, tmp_path):
+    rec = run_scenario(tmp_path, "terrain=disappearing_scaffold", "sim.duration=4.5",
+                       f"seed={seed}")
+    c = rec.cfg.controller
+    piece = rec.piece("scaffold")
+    removals = rec.terrain_events[rec.terrain_events["event"] == "remove"]
+    assert len(removals) == 1 and removals["piece"].iloc[0] == "scaffold"
+    t_remove = float(removals["t"].iloc[0])
+    legs, events = rec.legs, rec.events
+
+    # stance legs over the removed piece give it up by B1
+    before = legs[legs["t"] <= t_remove]
+    last = before[before["t"] == before["t"].max()]
+    losing = last[_over(last, piece) & (last["phase"] == 0)]["leg"].tolist()
+    assert losing, "no stance leg stood on the removed piece"
+    for leg in losing:
+        lift = events[(events["leg"] == leg) & (events["t"] >= t_remove - 0.01)
+                      & (events["from"] == 0)].iloc[0]
+        assert lift["rule"] == "B1" and lift["t"] - t_remove <= 0.1, (leg, lift)
+
+    # swinging legs over the gap whose front leg is off the ground wait, lifted
+    gone = _front_force(legs[legs["t"] > t_remove])
+    waiting = gone[(gone["phase"] == 1) & _over(gone, piece)
+                   & (gone["front_force"] < c.n_contact) & (gone["x_l"] > c.x_wait)]
+    assert len(waiting) >= 10
+    assert waiting["wait"].all()
+    assert (waiting["cmd_angular_velocity"] == 0.0).all()
+    assert (waiting["cmd_length"] == c.l_bar).all()
+    assert (waiting["normal_force"] < c.n_contact).all() and not waiting["contact"].any()
+
+    # legs ahead of the gap keep stepping on solid ground
+    td = events[(events["to"] == 0) & (events["t"] > t_remove) & (events["t"] <= t_remove + 1.0)]
+    for leg in (1, 2, 3):
+        solid = td[(td["leg"] == leg) & ~_over(td, piece)]
+        assert len(solid) >= 2, leg
+
+    # nothing falls in
+    assert (rec.body["normal_force"] == 0.0).all()
+    floor = rec.piece("gap_floor")
+    assert legs["foot_z"].min() > floor["top"] + 0.5 * rec.cfg.terrain.gap_depth
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_appearing_scaffold(seed, tmp_path):
+    rec = run_scenario(tmp_path, "terrain=appearing_scaffold", "terrain.restore_delay=0.5",
+                       "sim.duration=4", f"seed={seed}")
+    piece = rec.piece("scaffold")
+    te = rec.terrain_events
+    assert list(te["event"]) == ["remove", "restore"]
+    t_restore = float(te["t"].iloc[1])
+    legs, events = rec.legs, rec.events
+
+    before = legs[legs["t"] <= t_restore]
+    last = before[before["t"] == before["t"].max()]
+    waiting = last[_over(last, piece) & (last["phase"] == 1) & last["wait"]]["leg"].tolist()
+    assert waiting, "no leg waited over the gap when the ground came back"
+    by_b2 = 0
+    for leg in waiting:
+        after = events[(events["leg"] == leg) & (events["t"] >= t_restore)]
+        first = after.iloc[0]
+        assert first["t"] - t_restore <= FLAT_PERIOD
+        if first["rule"] == "B2":
+            by_b2 += 1
+        else:
+            assert list(after["rule"].iloc[:2]) == ["C1", "C3"], (leg, after.head(3))
+            assert after["t"].iloc[1] - t_restore <= FLAT_PERIOD
+        support = legs[(legs["leg"] == leg) & (legs["t"] >= t_restore) & legs["contact"]]
+        assert support["t"].iloc[0] - t_restore <= FLAT_PERIOD
+    assert by_b2 >= (len(waiting) + 1) // 2
+
+    follows = events[(events["t"] > t_restore) & (events["rule"] == "C3") & _over(events, piece)]
+    assert len(follows) >= 3
+    touchdowns = events[events["to"] == 0]
+    for row in follows.itertuples():
+        front = touchdowns[(touchdowns["leg"] == row.leg - 1) & (touchdowns["t"] <= row.t)]
+        assert abs(row.foot_x - front["foot_x"].iloc[-1]) <= 1.0e-3, row
+    assert np.isfinite(te["top"]).all()
