@@ -23,10 +23,14 @@ class LegActuators:
         self.angular_velocity = np.zeros_like(self.natural_angle)
         self.angle_limit = angle_limit
 
-    def command(self, angular_velocity: np.ndarray, length: np.ndarray) -> None:
-        """Take the controller's targets: rad/s for the angle, m for the length."""
+    def command(self, angular_velocity: np.ndarray, length: np.ndarray,
+                natural_angle: np.ndarray | None = None) -> None:
+        """Take the controller's targets: rad/s for the angle, m for the length, and —
+        from a controller that prescribes it — the natural angle itself (rad)."""
         self.angular_velocity = angular_velocity
         self.natural_length = length.astype(float).copy()
+        if natural_angle is not None:
+            self.natural_angle = np.clip(natural_angle, -self.angle_limit, self.angle_limit)
 
     def advance(self, dt: float) -> None:
         """Integrate the natural angle over one physics step of ``dt`` seconds."""

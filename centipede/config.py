@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
 
@@ -87,9 +87,10 @@ class RobotConfig:
 
 @dataclass
 class ControllerConfig:
-    """The reflex law of MODEL.md §5–§6 with Table 1's constants."""
+    """The reflex law of MODEL.md §5–§6 with Table 1's constants (``controller=reflex``)
+    and its ablations, each switching one mechanism off."""
 
-    #: Which control law runs. Only the paper's law is in this issue.
+    #: Name of the variant (the config group option).
     name: str = "reflex"
     #: V_stance (rad/s), Table 1.
     v_stance: float = 5.0
@@ -121,6 +122,35 @@ class ControllerConfig:
     #: Guard of the P=2 inverse kinematics: |cos φ| is floored at this value so the
     #: commanded length stays finite when the leg turns perpendicular to the body.
     cos_phi_min: float = 0.1
+    #: The wait of eq. (2): False makes X never hold (``controller=no_wait``).
+    use_wait: bool = True
+    #: The C rules, following the contact point (``controller=no_following``).
+    use_following: bool = True
+    #: The B rules, contact gained or lost (``controller=no_contact_rules``: the stroke
+    #: limits A1, A2 alone end stance and swing).
+    use_contact_rules: bool = True
+
+
+@dataclass
+class BaselineConfig(ControllerConfig):
+    """A predetermined gait (``controller=baseline``), the kind earlier centipede robots
+    used: every leg cycles between the stroke limits on a clock, each a fixed fraction
+    of a cycle behind the leg in front, ignoring contact. It shares Table 1's stroke
+    (x_AEP, x_PEP), speeds and the leg lengths of eq. (3) with the reflex law.
+
+    Defaults: stance sweeps the full stroke (2·asin(4.6/8) = 1.22 rad) at V_stance and
+    swing returns at V_swing: 0.245 s each, so a 0.49 s period at duty factor 0.5; the
+    lag of 0.225 cycles puts 19 × 0.225 ≈ 4.3 retrograde waves on a 20-leg body, the
+    wave number the reflex law settles to on flat ground.
+    """
+
+    name: str = "baseline"
+    #: Duration of one step cycle (s).
+    period: float = 0.49
+    #: Fraction of the cycle in stance.
+    duty_factor: float = 0.5
+    #: Phase lag of each leg behind the one in front (cycles; in (0, ½): retrograde).
+    phase_lag: float = 0.225
 
 
 @dataclass
@@ -165,7 +195,8 @@ class RunConfig:
     """Everything one run needs. The four groups are Hydra config groups."""
 
     robot: RobotConfig = field(default_factory=RobotConfig)
-    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    #: A `ControllerConfig` (the reflex law or an ablation) or a `BaselineConfig`.
+    controller: Any = field(default_factory=ControllerConfig)
     #: One of the scenario schemas of `terrains.config` (each its own dataclass).
     terrain: Any = field(default_factory=TerrainConfig)
     sim: SimConfig = field(default_factory=SimConfig)
@@ -173,6 +204,12 @@ class RunConfig:
     seed: int = 0
     #: Write the run's HTML report (report/index.html in the run directory) at the end.
     report: bool = False
+    #: Skip the run if its directory already holds a finished one (grids: finish an
+    #: interrupted grid by running the same command again with resume=true).
+    resume: bool = False
+    #: Summary key the task returns as its value, for sweepers that optimise (Optuna);
+    #: None: the task returns the whole summary.
+    objective: Optional[str] = None
 
 
 def robot_dof(n_legs: int) -> int:
@@ -232,8 +269,12 @@ def validate(cfg: RunConfig) -> None:
         raise ConfigError("robot.foot_radius", r.foot_radius,
                           f"< robot.leg_length_min = {r.leg_length_min!r}")
 
-    if c.name != "reflex":
-        raise ConfigError("controller.name", c.name, "'reflex'")
+    if isinstance(c, BaselineConfig):
+        _positive("controller.period", c.period)
+        if not (0.0 < c.duty_factor < 1.0):
+            raise ConfigError("controller.duty_factor", c.duty_factor, "(0, 1)")
+        if not (0.0 <= c.phase_lag < 1.0):
+            raise ConfigError("controller.phase_lag", c.phase_lag, "[0, 1) cycles")
     for name in ("v_stance", "v_swing", "v_landing", "x_aep", "x_pep", "n_contact",
                  "l_bar", "cos_phi_min"):
         _positive(f"controller.{name}", getattr(c, name))
@@ -296,6 +337,7 @@ def register_configs() -> None:
     cs.store(name="run_schema", node=RunConfig)
     cs.store(group="robot", name="robot_schema", node=RobotConfig)
     cs.store(group="controller", name="controller_schema", node=ControllerConfig)
+    cs.store(group="controller", name="baseline_schema", node=BaselineConfig)
     cs.store(group="terrain", name="flat_schema", node=TerrainConfig)
     cs.store(group="terrain", name="scaffold_schema", node=ScaffoldConfig)
     cs.store(group="terrain", name="gaps_schema", node=GapsConfig)
@@ -311,6 +353,7 @@ def as_dict(obj: Any) -> Any:
 
 
 __all__ = [
+    "BaselineConfig",
     "ConfigError",
     "ControllerConfig",
     "ENGINE_MAX_DOF",

@@ -61,9 +61,10 @@ class Phase(IntEnum):
     FOLLOW = 2
 
 
-#: Transition rules, in the order of their codes (code k ↔ RULES[k]).
-RULES: tuple[str, ...] = ("A1", "A2", "B1", "B2", "C1", "C2", "C3")
-_A1, _A2, _B1, _B2, _C1, _C2, _C3 = range(len(RULES))
+#: Transition rules, in the order of their codes (code k ↔ RULES[k]); "clock" is the
+#: predetermined gait's (`centipede.baseline`) phase change on its timer.
+RULES: tuple[str, ...] = ("A1", "A2", "B1", "B2", "C1", "C2", "C3", "clock")
+_A1, _A2, _B1, _B2, _C1, _C2, _C3, CLOCK = range(len(RULES))
 
 
 @dataclass(frozen=True)
@@ -74,12 +75,14 @@ class SensorSnapshot:
     normal_force: (n,) N_i, summed normal force on foot L_i (N).
     r_c: (n, 2) world (x, z) of the leg bases C_i (m).
     r_l: (n, 2) world (x, z) of the feet L_i (m).
+    t: time (s); only a clock-driven gait reads it.
     """
 
     x_l: np.ndarray
     normal_force: np.ndarray
     r_c: np.ndarray
     r_l: np.ndarray
+    t: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -106,6 +109,8 @@ class ControlOutput:
     phase: the phase each leg is in now. wait: the wait flag X of eq. (2).
     angular_velocity: target angular velocity of the leg-base natural angle (rad/s,
     positive kicks backwards). length: target natural length of the leg (m).
+    natural_angle: None, or the natural angle (rad) to set now before the angular
+    velocity integrates on (a clock-driven gait prescribes its legs' angles).
     """
 
     phase: np.ndarray
@@ -113,10 +118,15 @@ class ControlOutput:
     angular_velocity: np.ndarray
     length: np.ndarray
     transitions: Transitions
+    natural_angle: np.ndarray | None = None
 
 
 class ReflexController:
-    """The paper's control law for n legs. Its only state is the phase of each leg."""
+    """The paper's control law for n legs. Its only state is the phase of each leg.
+
+    The config's ``use_wait``, ``use_following`` and ``use_contact_rules`` switch the
+    wait X, the C rules and the B rules off for the ablation studies.
+    """
 
     def __init__(self, cfg: ControllerConfig, n_legs: int, leg_length_min: float,
                  leg_length_max: float, initial_phase: np.ndarray) -> None:
@@ -166,10 +176,10 @@ class ReflexController:
 
         stance, swing, follow = p == Phase.STANCE, p == Phase.SWING, p == Phase.FOLLOW
         a1 = stance & (x < -c.x_pep)
-        b1 = stance & (x < c.x_lost) & unloaded
+        b1 = stance & (x < c.x_lost) & unloaded & c.use_contact_rules
         a2 = swing & (x > c.x_aep)
-        b2 = swing & (x > c.x_get) & loaded
-        c1 = swing & ~(a2 | b2) & self._not_head & front_loaded & passed
+        b2 = swing & (x > c.x_get) & loaded & c.use_contact_rules
+        c1 = swing & ~(a2 | b2) & self._not_head & front_loaded & passed & c.use_following
         c3 = follow & self._not_head & loaded
         c2 = follow & self._not_head & ~c3 & front_unloaded
 
@@ -190,7 +200,7 @@ class ReflexController:
                                   to_phase=new_phase[changed].copy(), rule=rule[changed])
         self._phase = new_phase
 
-        wait = self._not_head & front_unloaded & (x > c.x_wait)
+        wait = self._not_head & front_unloaded & (x > c.x_wait) & c.use_wait
         omega = np.where(new_phase == Phase.STANCE, c.v_stance,
                          np.where(new_phase == Phase.FOLLOW, c.v_landing,
                                   np.where(wait, 0.0, -c.v_swing)))

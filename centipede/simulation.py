@@ -35,7 +35,8 @@ import numpy as np
 
 from centipede.actuators import LegActuators
 from centipede.analysis import write_metrics
-from centipede.config import RunConfig, as_dict, validate
+from centipede.baseline import PredeterminedGait
+from centipede.config import BaselineConfig, RunConfig, as_dict, validate
 from centipede.controller import RULES, ControlOutput, Phase, ReflexController, SensorSnapshot
 from centipede.divergence import divergence_reason
 from centipede.engine import PybulletWorld
@@ -54,8 +55,19 @@ _BATCH_SAMPLES = 100
 _REPO = Path(__file__).resolve().parents[1]
 
 
-class RunInterrupted(Exception):
-    """SIGTERM arrived during a run."""
+def make_controller(cfg: RunConfig, initial_phase: np.ndarray) -> ReflexController | PredeterminedGait:
+    """The control law the config names: a clock-driven baseline, or the reflex law
+    (with whatever mechanisms its config leaves on)."""
+    r = cfg.robot
+    if isinstance(cfg.controller, BaselineConfig):
+        return PredeterminedGait(cfg.controller, r.n_legs, r.leg_length_min, r.leg_length_max)
+    return ReflexController(cfg.controller, r.n_legs, r.leg_length_min, r.leg_length_max,
+                            initial_phase)
+
+
+class RunInterrupted(BaseException):
+    """SIGTERM arrived during a run (a BaseException, like KeyboardInterrupt: a grid job
+    that is told to stop must stop, not be counted as a failed job and go on)."""
 
 
 def _raise_interrupted(signum: int, frame: object) -> None:
@@ -168,9 +180,7 @@ class Simulation:
         self.settle_steps = int(round(s.settle_time / s.physics_dt))
         self.actuators = LegActuators(init.pose.hip, init.natural_length,
                                       cfg.robot.hip_angle_limit)
-        self.controller = ReflexController(cfg.controller, cfg.robot.n_legs,
-                                           cfg.robot.leg_length_min, cfg.robot.leg_length_max,
-                                           init.phase)
+        self.controller = make_controller(cfg, init.phase)
         self.terrain = terrain
         self.schedule = EventSchedule(terrain.events)
         #: Wait flags X of the last control step (which legs rest, for the terrain).
@@ -237,11 +247,11 @@ class Simulation:
         contacts = world.contacts(pose)
         reason = divergence_reason(q, qd, pose, contacts, cfg.robot, cfg.sim)
         snapshot = SensorSnapshot(x_l=pose.x_l, normal_force=contacts.foot, r_c=pose.r_c,
-                                  r_l=pose.r_l)
+                                  r_l=pose.r_l, t=t)
         if reason is None:
             out = self.controller.step(snapshot)
             self.waiting = out.wait & (out.phase == Phase.SWING)
-            self.actuators.command(out.angular_velocity, out.length)
+            self.actuators.command(out.angular_velocity, out.length, out.natural_angle)
             self._record_events(t, out, pose)
         else:
             out = None

@@ -5,6 +5,7 @@ defaults:
   - controller: reflex
   - terrain: flat
   - sim: default
+  - override hydra/launcher: local
   - _self_
 
 seed: 0
@@ -20,4 +21,7 @@ hydra:
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: []
+        exclude_keys: [resume, hydra.launcher.n_jobs]
+  callbacks:
+    grid:
+      _target_: experiments.callbacks.GridCallback

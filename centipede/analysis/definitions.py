@@ -121,6 +121,20 @@ METRICS: dict[str, Definition] = {
                                      "front)"),
     "support_duty_ratio": Definition("", "phase+contact", "mean support legs / (duty factor "
                                      "× N) (≈ 1 when stance by phase is contact)"),
+    # Crossing an obstacle (terrain runs; undefined on flat ground).
+    "obstacle_start": Definition("m", "config", "start of the terrain's pieces that are not "
+                                 "level ground"),
+    "obstacle_end": Definition("m", "config", "end of those pieces"),
+    "crossed": Definition("", "body", "the tail T_N+1 is beyond obstacle_end at the last "
+                          "sample"),
+    "time_to_cross": Definition("s", "body", "from the head reaching obstacle_start to the "
+                                "tail passing obstacle_end"),
+    "body_touched_ground": Definition("", "body", "some body point felt a normal force "
+                                      "during the run"),
+    "crossing_success": Definition("", "body", "crossed without the body touching the "
+                                   "ground"),
+    "support_legs_min_crossing": Definition("", "contact", "fewest legs in contact while "
+                                            "some body point is over the obstacle"),
 }
 
 SERIES: dict[str, Definition] = {

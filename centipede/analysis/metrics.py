@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from centipede.analysis.crossing import crossing_metrics
 from centipede.analysis.convergence import (
     RELATIVE_BAND, WAVE_BAND_FLOOR, band, centred_mean, convergence_time, settling_time,
     smoothing_window)
@@ -237,6 +238,9 @@ def compute_metrics(tables: RunTables, steady_fraction: float = STEADY_FRACTION
         "convergence_time": conv_time,
         "wave_spacing_ratio": _num(wave_lags * spacing_mean / leg_span),
         "support_duty_ratio": _num(counts[late].mean() / (duty * n)),
+        **crossing_metrics(tables.manifest.get("terrain_layout", []), body,
+                           float(tables.body["normal_force"].max()) if len(tables.body) else 0.0,
+                           t, counts),
     }
     series = pd.DataFrame({
         "t": t,

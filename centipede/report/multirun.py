@@ -211,10 +211,12 @@ def plot_status(df: pd.DataFrame, params: list[str], path: Path) -> Path:
         order = [str(v) for v in _positions(df[p])[1]] if p else ["all jobs"]
         counts = pd.crosstab(col, df["status"]).reindex(order, fill_value=0)
         bottom = np.zeros(len(counts))
+        positions = np.arange(len(counts))
         for status in counts.columns:
-            ax.bar(counts.index, counts[status], bottom=bottom, label=status,
+            ax.bar(positions, counts[status], bottom=bottom, label=status,
                    color=STATUS_COLOURS.get(status, "#333"))
             bottom += counts[status].to_numpy()
+        ax.set_xticks(positions, counts.index)
         ax.set_xlabel(p or "")
         ax.set_ylabel("jobs")
         ax.tick_params(axis="x", labelsize=8, rotation=30)

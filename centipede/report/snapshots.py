@@ -23,8 +23,9 @@ from centipede.report.run_view import RunView
 N_INSTANTS = 6
 #: A rule counts as "just fired" this long (s) before an instant.
 RULE_MEMORY = 0.05
-#: Around a terrain event, snapshots this long (s) before and after it.
-AROUND_EVENT = (0.1, 0.5)
+#: Around a terrain event, snapshots at these offsets (s): just before, just after (the
+#: rules it set off, within `RULE_MEMORY`, are marked) and once its consequences show.
+AROUND_EVENT = (-0.02, 0.03, 0.4)
 
 
 def snapshot_instants(view: RunView) -> list[float]:
@@ -34,7 +35,7 @@ def snapshot_instants(view: RunView) -> list[float]:
     if terrain.empty:
         wanted = np.linspace(t[0], t[-1], N_INSTANTS)
     else:
-        around = [[e - AROUND_EVENT[0], e + AROUND_EVENT[1]] for e in terrain["t"]]
+        around = [[e + offset for offset in AROUND_EVENT] for e in terrain["t"]]
         wanted = np.concatenate([[t[0]], np.ravel(around), [t[-1]]])
     idx = sorted({view.nearest_sample(x) for x in wanted})
     return [float(t[i]) for i in idx]

@@ -67,4 +67,5 @@ def test_report_computes_missing_metrics_without_touching_the_run(tmp_path):
 def test_snapshots_bracket_terrain_events(tmp_path):
     run_dir = write_run(terrain_run(wave_gait(n_legs=8, n_ticks=601)), tmp_path / "run")
     view = load_view(run_dir)
-    assert snapshot_instants(view) == pytest.approx([0.0, 1.9, 2.5, 2.9, 3.5, 6.0])
+    # just before, just after and 0.4 s after each event (2 s, 3 s), and both ends
+    assert snapshot_instants(view) == pytest.approx([0.0, 1.98, 2.03, 2.4, 2.98, 3.03, 3.4, 6.0])

@@ -91,8 +91,7 @@ def test_disappearing_scaffold(seed, tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_appearing_scaffold(seed, tmp_path):
-    rec = run_scenario(tmp_path, "terrain=appearing_scaffold", "terrain.restore_delay=0.5",
-                       "sim.duration=4", f"seed={seed}")
+    rec = run_scenario(tmp_path, "terrain=appearing_scaffold", "sim.duration=4", f"seed={seed}")
     piece = rec.piece("scaffold")
     te = rec.terrain_events
     assert list(te["event"]) == ["remove", "restore"]
