@@ -160,8 +160,13 @@ class SimConfig:
     #: Simulated time (s). 20 s is Section 4's time scale of gait convergence.
     duration: float = 20.0
     #: Physics step (s). Limited by the explicit springs: the stiffest mode (body
-    #: pitch chain, ≈ 4000 rad/s) needs ω·dt < 2; 0.2 ms gives ω·dt ≈ 0.8.
+    #: pitch chain, ≈ 5500 rad/s) needs ω·dt < 2 and the fastest damper c·dt/m < 2;
+    #: 0.2 ms gives a spectral radius of 1 (checked when a world is built).
     physics_dt: float = 2.0e-4
+    #: How the spring–dampers are integrated: "explicit" (forces from the state at the
+    #: start of the step; stable only for short steps) or "implicit" (solved with the
+    #: joint-space mass matrix, stable for any step; `centipede.engine.world`).
+    springs: str = "explicit"
     #: Control step (s). 1 ms: legs move 5 mrad per step at V_stance.
     control_dt: float = 1.0e-3
     #: Recording interval (s). 10 ms (100 Hz): ≥ 20 samples per swing.
@@ -306,6 +311,8 @@ def validate(cfg: RunConfig) -> None:
         _positive(f"sim.{name}", getattr(s, name))
     _nonnegative("sim.initial_clearance", s.initial_clearance)
     _nonnegative("sim.settle_time", s.settle_time)
+    if s.springs not in ("explicit", "implicit"):
+        raise ConfigError("sim.springs", s.springs, "'explicit' or 'implicit'")
     if s.solver_iterations < 1:
         raise ConfigError("sim.solver_iterations", s.solver_iterations, "an integer ≥ 1")
     for name in ("control_dt", "record_dt"):

@@ -49,7 +49,7 @@ from centipede.config import ControllerConfig
 def stance_length(cfg: ControllerConfig, x_l: np.ndarray) -> np.ndarray:
     """Eq. (3), stance line, with our sign of β: L̄ + β·sin(π·(x_L + x_PEP)/(x_AEP + x_PEP))
     (m), the stroke fraction clamped to [0, 1]. Not yet clamped to the leg's range."""
-    stroke = np.clip((x_l + cfg.x_pep) / (cfg.x_aep + cfg.x_pep), 0.0, 1.0)
+    stroke = np.minimum(np.maximum((x_l + cfg.x_pep) / (cfg.x_aep + cfg.x_pep), 0.0), 1.0)
     return cfg.l_bar + cfg.beta * np.sin(np.pi * stroke)
 
 
@@ -136,7 +136,11 @@ class ReflexController:
         self.n_legs = n_legs
         self.length_range = (leg_length_min, leg_length_max)
         self._phase = initial_phase.astype(np.int8).copy()
-        self._not_head = np.arange(n_legs) > 0
+        # per-leg work arrays; index 0 (the head, no leg in front) stays False
+        self._front_loaded = np.zeros(n_legs, dtype=bool)
+        self._front_unloaded = np.zeros(n_legs, dtype=bool)
+        self._passed = np.zeros(n_legs, dtype=bool)
+        self._none = np.zeros(n_legs, dtype=bool)
 
     @property
     def phase(self) -> np.ndarray:
@@ -144,44 +148,41 @@ class ReflexController:
         return self._phase.copy()
 
     # -- geometry shared by C1 and the follow length ------------------------------------
-    @staticmethod
-    def _front_geometry(s: SensorSnapshot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """For legs 2…n (index 1…n−1): the unit vector e from C_i toward C_i−1, the
-        projection on e of the front foot (r_L,i−1 − r_C,i)·e, and of my own foot
-        (r_L,i − r_C,i)·e. Index 0 (head) is filled with NaN."""
-        n = s.x_l.shape[0]
-        e = np.full((n, 2), np.nan)
-        d = s.r_c[:-1] - s.r_c[1:]
-        e[1:] = d / np.linalg.norm(d, axis=1, keepdims=True)
-        front = np.full(n, np.nan)
-        mine = np.full(n, np.nan)
-        front[1:] = np.einsum("ij,ij->i", s.r_l[:-1] - s.r_c[1:], e[1:])
-        mine[1:] = np.einsum("ij,ij->i", s.r_l[1:] - s.r_c[1:], e[1:])
-        return e, front, mine
-
     def step(self, s: SensorSnapshot) -> ControlOutput:
-        """Apply the transition rules to the snapshot, then compute the commands."""
+        """Apply the transition rules to the snapshot, then compute the commands.
+
+        Written for few, small numpy operations (it runs at every control step):
+        per-leg boolean masks, no Python loop over legs.
+        """
         c = self.cfg
         p = self._phase
-        x, n_force = s.x_l, s.normal_force
+        x, n_force, r_c, r_l = s.x_l, s.normal_force, s.r_c, s.r_l
         loaded = n_force > c.n_contact
         unloaded = n_force < c.n_contact
-        front_unloaded = np.zeros(self.n_legs, dtype=bool)
-        front_unloaded[1:] = unloaded[:-1]
-        front_loaded = np.zeros(self.n_legs, dtype=bool)
+        front_loaded, front_unloaded, passed = self._front_loaded, self._front_unloaded, self._passed
         front_loaded[1:] = loaded[:-1]
-        e, front_proj, my_proj = self._front_geometry(s)
-        passed = np.zeros(self.n_legs, dtype=bool)
-        passed[1:] = my_proj[1:] > front_proj[1:]
+        front_unloaded[1:] = unloaded[:-1]
+        # e: unit vector from C_i toward C_i−1 (legs 2…n); projections on it of the
+        # front foot, (r_L,i−1 − r_C,i)·e, and of my own foot, (r_L,i − r_C,i)·e
+        d = r_c[:-1] - r_c[1:]
+        e = d / np.linalg.norm(d, axis=1, keepdims=True)
+        front_proj = np.einsum("ij,ij->i", r_l[:-1] - r_c[1:], e)
+        passed[1:] = np.einsum("ij,ij->i", r_l[1:] - r_c[1:], e) > front_proj
 
         stance, swing, follow = p == Phase.STANCE, p == Phase.SWING, p == Phase.FOLLOW
         a1 = stance & (x < -c.x_pep)
-        b1 = stance & (x < c.x_lost) & unloaded & c.use_contact_rules
         a2 = swing & (x > c.x_aep)
-        b2 = swing & (x > c.x_get) & loaded & c.use_contact_rules
-        c1 = swing & ~(a2 | b2) & self._not_head & front_loaded & passed & c.use_following
-        c3 = follow & self._not_head & loaded
-        c2 = follow & self._not_head & ~c3 & front_unloaded
+        if c.use_contact_rules:
+            b1 = stance & (x < c.x_lost) & unloaded
+            b2 = swing & (x > c.x_get) & loaded
+        else:
+            b1 = b2 = self._none
+        c3 = follow & loaded
+        c2 = follow & ~c3 & front_unloaded
+        if c.use_following:
+            c1 = swing & ~(a2 | b2) & front_loaded & passed
+        else:
+            c1 = self._none
 
         rule = np.full(self.n_legs, -1, dtype=np.int8)
         rule[b1] = _B1
@@ -191,33 +192,42 @@ class ReflexController:
         rule[c1] = _C1
         rule[c2] = _C2
         rule[c3] = _C3
-        new_phase = p.copy()
-        new_phase[a1 | b1 | c2] = Phase.SWING
-        new_phase[a2 | b2 | c3] = Phase.STANCE
-        new_phase[c1] = Phase.FOLLOW
         changed = np.flatnonzero(rule >= 0)
-        transitions = Transitions(leg=changed, from_phase=p[changed].copy(),
-                                  to_phase=new_phase[changed].copy(), rule=rule[changed])
+        new_phase = p.copy()
+        if changed.size:
+            new_phase[a1 | b1 | c2] = Phase.SWING
+            new_phase[a2 | b2 | c3] = Phase.STANCE
+            new_phase[c1] = Phase.FOLLOW
+        transitions = Transitions(leg=changed, from_phase=p[changed],
+                                  to_phase=new_phase[changed], rule=rule[changed])
         self._phase = new_phase
 
-        wait = self._not_head & front_unloaded & (x > c.x_wait) & c.use_wait
-        omega = np.where(new_phase == Phase.STANCE, c.v_stance,
-                         np.where(new_phase == Phase.FOLLOW, c.v_landing,
-                                  np.where(wait, 0.0, -c.v_swing)))
+        wait = front_unloaded & (x > c.x_wait) if c.use_wait else self._none
+        omega = self._omega(new_phase, wait)
         length = self._lengths(new_phase, s, e, front_proj)
         return ControlOutput(phase=new_phase.copy(), wait=wait, angular_velocity=omega,
                              length=length, transitions=transitions)
 
+    def _omega(self, phase: np.ndarray, wait: np.ndarray) -> np.ndarray:
+        """Eq. (1): target angular velocities (rad/s) for the phases and wait flags."""
+        c = self.cfg
+        omega = np.full(self.n_legs, -c.v_swing)
+        omega[wait] = 0.0
+        omega[phase == Phase.STANCE] = c.v_stance
+        omega[phase == Phase.FOLLOW] = c.v_landing
+        return omega
+
     def _lengths(self, phase: np.ndarray, s: SensorSnapshot, e: np.ndarray,
                  front_proj: np.ndarray) -> np.ndarray:
-        """Target natural lengths, eq. (3) with our sign of β, clamped (m)."""
+        """Target natural lengths, eq. (3) with our sign of β, clamped (m). ``e`` and
+        ``front_proj`` are the geometry of legs 2…n (the head never follows)."""
         c = self.cfg
         length = np.where(phase == Phase.STANCE, stance_length(c, s.x_l), c.l_bar)
         follow = np.flatnonzero(phase == Phase.FOLLOW)
         if follow.size:
             leg_vec = s.r_l[follow] - s.r_c[follow]
-            cos_phi = np.einsum("ij,ij->i", leg_vec, e[follow]) / np.linalg.norm(leg_vec, axis=1)
+            cos_phi = np.einsum("ij,ij->i", leg_vec, e[follow - 1]) / np.linalg.norm(leg_vec, axis=1)
             guarded = np.where(cos_phi >= 0.0, 1.0, -1.0) * np.maximum(np.abs(cos_phi),
                                                                        c.cos_phi_min)
-            length[follow] = front_proj[follow] / guarded
-        return np.clip(length, *self.length_range)
+            length[follow] = front_proj[follow - 1] / guarded
+        return np.minimum(np.maximum(length, self.length_range[0]), self.length_range[1])

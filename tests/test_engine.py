@@ -29,40 +29,71 @@ def engine_q(world):
     return [s[0] for s in states]
 
 
-def test_measured_stiffness_of_every_spring_equals_its_constant(tmp_path):
-    """Hold the head segment still in the air, pre-load every spring with gravity (and
-    an offset rest angle at each leg base), let it come to rest, and read the torque the
-    engine's own inverse dynamics says each joint must supply: at equilibrium that is
-    the spring's torque, so k = −τ / (q − q_rest) for every spring."""
-    robot = RobotConfig(n_legs=3)
-    terrain = TerrainConfig(top=-1.0)       # ground a metre below: no contact
-    with make_world(tmp_path, robot=robot, terrain=terrain) as world:
-        lay = world.layout
-        n = robot.n_legs
-        hip_rest = np.array([0.4, -0.3, 0.2])
-        leg_rest = np.full(n, 8.0e-3)
-        world.set_pose(JointCoordinates(root=np.array([0.0, 0.05, 0.0]), pitch=np.zeros(n - 1),
-                                        hip=hip_rest, leg=leg_rest))
-        pybullet.setJointMotorControlArray(world.robot_id, lay.root.tolist(),
-                                           pybullet.VELOCITY_CONTROL, targetVelocities=[0.0] * 3,
-                                           forces=[1e12] * 3, physicsClientId=world.client)
-        for _ in range(int(3.0 / world.sim.physics_dt)):
+def _contact_forces(world):
+    """Per foot: the list of (contact point, force) in SI, from the engine's own contact
+    report (normal force along the ground's normal, friction along its directions)."""
+    per_foot = [[] for _ in range(world.n_legs)]
+    for cp in pybullet.getContactPoints(bodyA=world.robot_id, physicsClientId=world.client):
+        leg = world._link_to_foot.get(cp[3])
+        assert leg is not None, "only feet may touch the ground here"
+        xz = [0, 2]
+        force = (cp[9] * np.array(cp[7])[xz] - cp[10] * np.array(cp[11])[xz]
+                 - cp[12] * np.array(cp[13])[xz]) / U.force
+        per_foot[leg].append((np.array(cp[5])[xz] / U.length, force))
+    return per_foot
+
+
+def _moment(about, point, force):
+    """y component of (point − about) × force: the generalised force of a rotation
+    about +y (our positive pitch and leg angles)."""
+    r = point - about
+    return r[1] * force[0] - r[0] * force[1]
+
+
+@pytest.mark.parametrize("springs, dt", [("explicit", 2e-4), ("implicit", 1e-3)])
+def test_measured_stiffness_of_every_spring_equals_its_constant(springs, dt, tmp_path):
+    """Six legs stand with their hips splayed fore and aft (natural angles ±0.25–0.3 rad,
+    held by friction) and their natural lengths graded from 9.5 to 8.5 mm, so every
+    spring is loaded. At rest, each spring's force balances the external forces on the
+    part it carries — gravity and the contact forces the engine reports, at their points
+    of application: the leg spring carries its foot (along the leg), the leg-base spring
+    its leg (moment about C_i), the pitch spring at T_j everything behind it (moment
+    about T_j). k = load / deflection must equal the configured constant."""
+    robot = RobotConfig(n_legs=6)
+    sim = SimConfig(springs=springs, physics_dt=dt, control_dt=dt)
+    hip_rest = np.array([0.3, -0.3, 0.25, -0.25, 0.3, -0.3])
+    leg_rest = np.linspace(9.5e-3, 8.5e-3, 6)
+    pose = JointCoordinates(root=np.array([0.0, 9.6e-3, 0.0]), pitch=np.zeros(5), hip=hip_rest,
+                            leg=leg_rest)
+    with make_world(tmp_path, robot=robot, sim=sim) as world:
+        world.set_pose(pose)
+        for _ in range(int(2.0 / dt)):
             world.step(hip_rest, leg_rest)
-        q = engine_q(world)
-        tau = np.array(pybullet.calculateInverseDynamics(world.robot_id, q, [0.0] * len(q),
-                                                         [0.0] * len(q),
-                                                         physicsClientId=world.client))
-        q = np.array(q)
-        checks = [
-            (lay.pitch, np.zeros(n - 1), robot.body_stiffness, U.angular_stiffness),
-            (lay.hip, hip_rest, robot.hip_stiffness, U.angular_stiffness),
-            (lay.leg, leg_rest * U.length, robot.leg_stiffness, U.linear_stiffness),
-        ]
-        for joints, rest, k_config, factor in checks:
-            deflection = q[joints] - rest
-            assert np.all(np.abs(deflection) > 1e-5), "each spring must be loaded"
-            k_measured = U.to_si(-tau[joints] / deflection, factor)
-            np.testing.assert_allclose(k_measured, k_config, rtol=1e-3)
+        q, qd = world.joint_state()
+        per_foot = _contact_forces(world)
+    assert np.abs(qd.leg).max() < 1e-9 and np.abs(qd.hip).max() < 1e-6, "not at rest"
+    p = forward_kinematics(robot, q)
+    g = np.array([0.0, -SimConfig().gravity])
+    body_points = np.empty((13, 2))
+    body_points[0::2], body_points[1::2] = p.r_t, p.r_c
+    body_mass = np.where(np.arange(13) % 2 == 0, robot.mass_t, robot.mass_c)
+    for i in range(6):
+        foot_weight = robot.mass_foot * g
+        axis = (p.r_l[i] - p.r_c[i]) / q.leg[i]
+        load = sum(f for _, f in per_foot[i]) + foot_weight
+        assert load @ axis / (q.leg[i] - leg_rest[i]) == pytest.approx(robot.leg_stiffness, rel=1e-6)
+        torque = _moment(p.r_c[i], p.r_l[i], foot_weight) + sum(
+            _moment(p.r_c[i], x, f) for x, f in per_foot[i])
+        assert torque / (q.hip[i] - hip_rest[i]) == pytest.approx(robot.hip_stiffness, rel=1e-6)
+    for j in range(1, 6):                                   # pitch joint at T_{j+1}
+        pivot = p.r_t[j]
+        torque = sum(_moment(pivot, body_points[k], body_mass[k] * g)
+                     for k in range(2 * j, 13))
+        for i in range(j, 6):
+            torque += _moment(pivot, p.r_l[i], robot.mass_foot * g)
+            torque += sum(_moment(pivot, x, f) for x, f in per_foot[i])
+        assert abs(q.pitch[j - 1]) > 5e-4, "each pitch spring must be loaded"
+        assert torque / q.pitch[j - 1] == pytest.approx(robot.body_stiffness, rel=1e-6)
 
 
 def _standing_pose(robot, beta, l_bar):
@@ -73,16 +104,18 @@ def _standing_pose(robot, beta, l_bar):
                             hip=np.zeros(n), leg=length)
 
 
-def test_standing_robot_weight_is_carried_by_its_feet(tmp_path):
+@pytest.mark.parametrize("springs, dt", [("explicit", 2e-4), ("implicit", 1e-3)])
+def test_standing_robot_weight_is_carried_by_its_feet(springs, dt, tmp_path):
     """Every leg in stance at mid-stroke, natural angles held, 1 s: the feet carry the
     weight within 2 % and the body comes to rest.
 
-    Rest tolerance: the support modes are over-damped (20 legs: ζ ≈ 1.7 for the body's
-    vertical mode, ω ≈ 210 rad/s), so after 1 s any residual speed is solver noise; we
+    Rest tolerance: the support modes are over-damped (20 legs: ζ ≈ 1.5 for the body's
+    vertical mode, ω ≈ 250 rad/s), so after 1 s any residual speed is solver noise; we
     require < 1e-5 m/s, 1/4500 of the walking speed (≈ 45 mm/s)."""
     robot = RobotConfig()
     pose = _standing_pose(robot, 1.0e-3, 8.0e-3)
-    with make_world(tmp_path, robot=robot) as world:
+    sim = SimConfig(springs=springs, physics_dt=dt, control_dt=dt)
+    with make_world(tmp_path, robot=robot, sim=sim) as world:
         world.set_pose(pose)
         for _ in range(int(1.0 / world.sim.physics_dt)):
             world.step(pose.hip, pose.leg)

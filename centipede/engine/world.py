@@ -28,17 +28,18 @@ Engine traps at centimetre-to-millimetre scale, and what is done about each:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 import pybullet
 
 from centipede.config import RobotConfig, SimConfig
+from centipede.dynamics import MassMatrix
 from centipede.engine.urdf import robot_urdf
-from centipede.kinematics import BodyPose, JointCoordinates
+from centipede.kinematics import BodyPose, JointCoordinates, forward_kinematics
 from centipede.springs import explicit_spectral_radius
-from centipede.units import ENGINE_UNITS
+from centipede.units import ENGINE_UNITS, EngineUnits
 from terrains.model import Terrain
 
 #: Half-width of the ground boxes across the plane (m); any value > 0 works for a
@@ -50,6 +51,65 @@ _STATIC_GROUP, _STATIC_MASK = 2, -1 ^ 2
 
 class UnstableStepError(RuntimeError):
     """The physics step is too long for the explicit springs."""
+
+
+class ImplicitSprings:
+    """Spring–damper forces that keep a long physics step stable, in engine units.
+
+    The engine integrates v' = v + h M⁻¹(τ + f), q' = q + h v', with f everything that is
+    not a spring (gravity, Coriolis, contact and constraint forces). Explicit forces
+    τ = −K(q − q̄) − D v explode once h exceeds ≈ 2/ω of the fastest mode. Here τ is the
+    spring force at the end of the step instead, τ = −K(q + h v' − q̄) − D v', which is
+    stable for any h. With H = hD + h²K and s = −K(q + h v − q̄) − D v this is
+
+        (M + H) a = s + f,    τ = s − H a        (a: the step's acceleration)
+
+    with M the joint-space mass matrix of this pose (`centipede.dynamics`). f is not
+    known before the step (contact forces are solved within it), so the f of the last
+    step is used: f ≈ M (v − v_prev)/h − τ_prev. At rest a = 0 and τ = −K(q − q̄): the
+    static stiffness of every spring is exactly its constant, contacts or not (tested).
+    Damping of the slow, gait-scale motion is unchanged; the fast spring modes (periods
+    of a millisecond or less) are damped numerically.
+    """
+
+    def __init__(self, robot: RobotConfig, units: EngineUnits, layout: "JointLayout",
+                 stiffness: np.ndarray, damping: np.ndarray, h: float) -> None:
+        u_len, u_mass = units.length, units.mass
+        self.geometry = replace(robot, t_to_c=robot.t_to_c * u_len, c_to_t=robot.c_to_t * u_len)
+        self.mass = MassMatrix(robot.n_legs, robot.mass_t * u_mass, robot.mass_c * u_mass,
+                               robot.mass_foot * u_mass, robot.body_radius * u_len,
+                               robot.foot_radius * u_len)
+        self.order = np.concatenate((layout.root, layout.pitch, layout.hip, layout.leg))
+        n = robot.n_legs
+        self.slices = (slice(0, 3), slice(3, n + 2), slice(n + 2, 2 * n + 2),
+                       slice(2 * n + 2, 3 * n + 2))
+        self.k = stiffness[self.order]
+        self.d = damping[self.order]
+        self.h = h
+        self.hh = h * damping[self.order] + h * h * stiffness[self.order]
+        self.force_engine = np.zeros(len(self.order))
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the last step (after the pose was set by hand)."""
+        self.v_prev: np.ndarray | None = None
+        self.tau_prev = np.zeros(len(self.order))
+
+    def force(self, q_engine: np.ndarray, v_engine: np.ndarray,
+              rest_engine: np.ndarray) -> np.ndarray:
+        """Joint forces (engine order and units) for the coming step."""
+        q, v, rest = q_engine[self.order], v_engine[self.order], rest_engine[self.order]
+        root, pitch, hip, leg = (q[sl] for sl in self.slices)
+        pose = forward_kinematics(self.geometry, JointCoordinates(root, pitch, hip, leg))
+        m = self.mass(pose, pose.psi + hip)
+        f = np.zeros_like(v) if self.v_prev is None else \
+            m @ ((v - self.v_prev) / self.h) - self.tau_prev
+        s = -self.k * (q + self.h * v - rest) - self.d * v
+        m[np.diag_indices_from(m)] += self.hh
+        tau = s - self.hh * np.linalg.solve(m, s + f)
+        self.v_prev, self.tau_prev = v, tau
+        self.force_engine[self.order] = tau
+        return self.force_engine
 
 
 @dataclass(frozen=True)
@@ -97,6 +157,7 @@ class PybulletWorld:
         self.sim = sim
         self.units = ENGINE_UNITS
         self.n_legs = robot.n_legs
+        self._state: tuple[np.ndarray, np.ndarray] | None = None
         self.client = pybullet.connect(pybullet.DIRECT)
         if self.client < 0:
             raise RuntimeError("could not start a PyBullet DIRECT client")
@@ -198,6 +259,11 @@ class PybulletWorld:
         self._damping[lay.leg] = r.leg_damping * u.linear_damping
         self._rest = np.zeros(n_joints)
         self._v_clamps = (v_linear, v_angular)
+        if self.sim.springs == "implicit":
+            self._implicit = ImplicitSprings(r, u, lay, self._stiffness, self._damping,
+                                             self.sim.physics_dt * u.time)
+        else:
+            self._implicit = None
         self._link_to_foot = {int(j): i for i, j in enumerate(lay.leg)}
         # seg_i link index = its pitch joint (root_pitch for seg_1)
         seg_links = [int(lay.root[2])] + [int(j) for j in lay.pitch]
@@ -210,6 +276,9 @@ class PybulletWorld:
         for j in self._all:
             pybullet.resetJointState(self.robot_id, j, float(values[j]), 0.0,
                                      physicsClientId=self.client)
+        self._state = None
+        if self._implicit is not None:
+            self._implicit.reset()
 
     def _to_engine_vector(self, q: JointCoordinates) -> np.ndarray:
         lay, u = self.layout, self.units
@@ -229,9 +298,14 @@ class PybulletWorld:
                                 leg=values[lay.leg] / scale_length)
 
     def _read_joints(self) -> tuple[np.ndarray, np.ndarray]:
-        states = pybullet.getJointStates(self.robot_id, self._all, physicsClientId=self.client)
-        return (np.fromiter((s[0] for s in states), float, len(states)),
-                np.fromiter((s[1] for s in states), float, len(states)))
+        """Joint positions and velocities, engine order and units. Read once per engine
+        state: the control step and the physics step after it share one read."""
+        if self._state is None:
+            states = pybullet.getJointStates(self.robot_id, self._all,
+                                             physicsClientId=self.client)
+            self._state = (np.fromiter((s[0] for s in states), float, len(states)),
+                           np.fromiter((s[1] for s in states), float, len(states)))
+        return self._state
 
     def joint_state(self) -> tuple[JointCoordinates, JointCoordinates]:
         """Joint positions and velocities, SI (m, rad; m/s, rad/s)."""
@@ -248,10 +322,14 @@ class PybulletWorld:
         rest[lay.hip] = natural_angle
         rest[lay.leg] = natural_length * self.units.length
         q, qd = self._read_joints()
-        force = -self._stiffness * (q - rest) - self._damping * qd
+        if self._implicit is None:
+            force = -self._stiffness * (q - rest) - self._damping * qd
+        else:
+            force = self._implicit.force(q, qd, rest)
         pybullet.setJointMotorControlArray(self.robot_id, self._all, pybullet.TORQUE_CONTROL,
                                            forces=force.tolist(), physicsClientId=self.client)
         pybullet.stepSimulation(physicsClientId=self.client)
+        self._state = None
 
     def contacts(self, pose: BodyPose) -> ContactReading:
         """Normal forces of the robot's contacts with the ground after the last step.
@@ -295,8 +373,12 @@ class PybulletWorld:
         return explicit_spectral_radius(mass, self._stiffness, self._damping,
                                         self.sim.physics_dt * self.units.time)
 
-    def check_step_stable(self, tolerance: float = 1e-6) -> float:
-        """Raise UnstableStepError if the physics step is too long for the springs."""
+    def check_step_stable(self, tolerance: float = 1e-6) -> float | None:
+        """Raise UnstableStepError if the physics step is too long for the explicit
+        springs; return the step's spectral radius (None for implicit springs, which
+        are stable at any step)."""
+        if self._implicit is not None:
+            return None
         rho = self.explicit_step_spectral_radius()
         if rho > 1.0 + tolerance:
             raise UnstableStepError(

@@ -2,7 +2,7 @@
 
 What the paper reports, and the bounds we hold it to (measured on seeds 0–2 when this
 test was written: speed 48.7 mm/s, minimum 4 legs in contact, ≈ 6 on average, windowed
-wave number 4.2–4.8, median step period ≈ 0.26 s, ≥ 99.8 % retrograde lags, 42–44 B2
+wave number 4.2–4.8, median step period ≈ 0.36 s, ≥ 99.8 % retrograde lags, 42–44 B2
 after 5 s, swing feet 0.7 mm above the stance feet at mid-stroke):
 
 - it walks forward: after the transient the mean speed exceeds half of V_stance·L̄

@@ -12,11 +12,11 @@ Bounds (measured when written, seeds 0–2, in brackets):
   foot is past x_wait waits: X, commanded angular velocity 0, held at the swing length
   L̄ (lifted), no force on its foot [100–500 such samples a run, none otherwise];
 - legs ahead of the gap keep stepping: legs 1–3 touch down on solid ground at least
-  twice in the second after the removal (flat-ground period 0.26 s: ≈ 4 steps);
+  twice in the second after the removal (flat-ground period 0.36 s: ≈ 3 steps);
 - the body never touches the floor of the gap, nor any ground, and no foot gets near
   the floor (20 mm down; the lowest foot over the gap is 2–4 mm down);
 - when the piece comes back, the legs waiting over it become support legs within one
-  flat-ground step period (0.26 s, the paper's "about one step cycle") [≤ 70 ms],
+  flat-ground step period (0.36 s, the paper's "about one step cycle") [≤ 70 ms],
   most of them by B2 [8 of 9 legs; the one that was highest follows its front leg
   C1 → C3 instead];
 - the legs behind then follow the new contact points: every C3 touchdown on the
@@ -30,7 +30,7 @@ import pytest
 
 from scenarios.scenario_runs import run_scenario
 
-FLAT_PERIOD = 0.26  # s, median step period on flat ground (tests/scenarios/test_flat.py)
+FLAT_PERIOD = 0.36  # s, median step period on flat ground (experiment reproduce_flat)
 
 
 def _over(frame, piece):
