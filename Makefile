@@ -27,6 +27,8 @@ test-quick: $(VENV)/.installed
 
 bench: $(VENV)/.installed
 	$(BIN)/python -m benchmarks.bench_loop
+	$(BIN)/python -m benchmarks.bench_grid
+	$(BIN)/python -m benchmarks.bench_pipeline
 
 clean:
 	rm -rf $(VENV) .pytest_cache

@@ -1,6 +1,7 @@
 """Speed and memory of the simulation loop (a benchmark, not a test).
 
-    .venv/bin/python -m benchmarks.bench_loop [--legs 10 20] [--duration 5] [--repeats 3]
+    .venv/bin/python -m benchmarks.bench_loop [--legs 10 20 30] [--sim default fast]
+        [--duration 5] [--repeats 3]
 
 For each N it measures, on the default flat-ground run (median of ``--repeats`` runs,
 each in a fresh process so nothing is shared between them):
@@ -32,7 +33,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 
 
-def _compose(n_legs: int, duration: float):
+def _compose(n_legs: int, duration: float, sim: str = "default"):
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 
@@ -40,11 +41,12 @@ def _compose(n_legs: int, duration: float):
 
     register_configs()
     with initialize_config_dir(version_base="1.3", config_dir=str(REPO / "conf")):
-        cfg = compose("config", overrides=[f"robot.n_legs={n_legs}", f"sim.duration={duration}"])
+        cfg = compose("config", overrides=[f"sim={sim}", f"robot.n_legs={n_legs}",
+                                           f"sim.duration={duration}"])
     return OmegaConf.to_object(cfg)
 
 
-def measure_loop(n_legs: int, duration: float) -> dict:
+def measure_loop(n_legs: int, duration: float, sim: str = "default") -> dict:
     """One instrumented run: total RTF and the split of the loop's wall time."""
     import centipede.simulation as simulation
 
@@ -65,14 +67,14 @@ def measure_loop(n_legs: int, duration: float) -> dict:
         original_init(self, cfg, world, recorder, init, terrain)
         world.step = timed(world.step, "physics")
         world.joint_state = timed(world.joint_state, "sensing")
+        world.pose = timed(world.pose, "sensing")
         world.contacts = timed(world.contacts, "sensing")
         self.controller.step = timed(self.controller.step, "controller")
         recorder.sample = timed(recorder.sample, "recording")
         recorder.event_rows = timed(recorder.event_rows, "recording")
 
     simulation.Simulation.__init__ = instrumented_init
-    simulation.forward_kinematics = timed(simulation.forward_kinematics, "sensing")
-    cfg = _compose(n_legs, duration)
+    cfg = _compose(n_legs, duration, sim)
     with tempfile.TemporaryDirectory() as tmp:
         summary = simulation.run(cfg, Path(tmp))
     loop_total = sum(timers.values())
@@ -80,7 +82,7 @@ def measure_loop(n_legs: int, duration: float) -> dict:
             "split": {k: v / loop_total for k, v in timers.items()}}
 
 
-def measure_physics(n_legs: int, duration: float) -> dict:
+def measure_physics(n_legs: int, duration: float, sim: str = "default") -> dict:
     """Physics alone: the same world stepped with fixed commands, no sensing/control."""
     import pybullet
 
@@ -88,7 +90,7 @@ def measure_physics(n_legs: int, duration: float) -> dict:
     from centipede.initial_state import random_initial_state
     from terrains import build_terrain
 
-    cfg = _compose(n_legs, duration)
+    cfg = _compose(n_legs, duration, sim)
     terrain = build_terrain(cfg.terrain)
     init = random_initial_state(cfg.robot, cfg.controller, terrain, np.random.default_rng(0),
                                 cfg.sim.initial_clearance)
@@ -114,10 +116,10 @@ def measure_physics(n_legs: int, duration: float) -> dict:
             "rtf_engine_step": duration / in_engine[0]}
 
 
-def _child(kind: str, n_legs: int, duration: float) -> dict:
+def _child(kind: str, n_legs: int, duration: float, sim: str) -> dict:
     """Run one measurement in a fresh interpreter; add its peak RSS (MB)."""
     code = ("import json, resource, sys; from benchmarks.bench_loop import measure_loop, "
-            f"measure_physics; r = measure_{kind}({n_legs}, {duration}); "
+            f"measure_physics; r = measure_{kind}({n_legs}, {duration}, {sim!r}); "
             "r['peak_rss_mb'] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024; "
             "print(json.dumps(r))")
     out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True,
@@ -127,31 +129,38 @@ def _child(kind: str, n_legs: int, duration: float) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--legs", type=int, nargs="+", default=[10, 20])
+    ap.add_argument("--legs", type=int, nargs="+", default=[10, 20, 30])
+    ap.add_argument("--sim", nargs="+", default=["default", "fast"],
+                    help="sim config group options to measure")
     ap.add_argument("--duration", type=float, default=5.0, help="simulated s per speed run")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--memory-duration", type=float, default=20.0)
     args = ap.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, "
           f"{platform.python_implementation()} {platform.python_version()}")
-    rows = []
-    for n in args.legs:
-        loops = [_child("loop", n, args.duration) for _ in range(args.repeats)]
-        phys = [_child("physics", n, args.duration) for _ in range(args.repeats)]
-        memory = _child("loop", n, args.memory_duration)
-        rtf = statistics.median(r["rtf"] for r in loops)
-        rtf_phys = statistics.median(r["rtf_physics"] for r in phys)
-        rtf_step = statistics.median(r["rtf_engine_step"] for r in phys)
-        split = {k: statistics.median(r["split"][k] for r in loops) for k in loops[0]["split"]}
-        rows.append((n, rtf, rtf_phys, rtf_step, rtf_phys / rtf, split, memory["peak_rss_mb"],
-                     memory["rtf"]))
-    print("\n| N | loop RTF | physics-only RTF | engine-step RTF | loop/physics time | "
+    print("\n| sim | N | loop RTF | physics-only RTF | engine-step RTF | loop / physics time | "
           "physics | sensing | controller | recording | peak RSS, 20 s run |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for n, rtf, rp, rs, ratio, split, mem, _ in rows:
-        print(f"| {n} | {rtf:.3f} | {rp:.3f} | {rs:.3f} | {ratio:.2f} | "
-              f"{split['physics']:.0%} | {split['sensing']:.0%} | {split['controller']:.0%} | "
-              f"{split['recording']:.0%} | {mem:.0f} MB |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for sim in args.sim:
+        cost = {}
+        for n in args.legs:
+            loops = [_child("loop", n, args.duration, sim) for _ in range(args.repeats)]
+            phys = [_child("physics", n, args.duration, sim) for _ in range(args.repeats)]
+            memory = _child("loop", n, args.memory_duration, sim) if n == 20 else None
+            rtf = statistics.median(r["rtf"] for r in loops)
+            rtf_phys = statistics.median(r["rtf_physics"] for r in phys)
+            rtf_step = statistics.median(r["rtf_engine_step"] for r in phys)
+            split = {k: statistics.median(r["split"][k] for r in loops) for k in loops[0]["split"]}
+            cost[n] = 1.0 / rtf
+            mem = f"{memory['peak_rss_mb']:.0f} MB" if memory else "—"
+            print(f"| {sim} | {n} | {rtf:.3f} | {rtf_phys:.3f} | {rtf_step:.3f} | "
+                  f"{rtf_phys / rtf:.2f} | {split['physics']:.0%} | {split['sensing']:.0%} | "
+                  f"{split['controller']:.0%} | {split['recording']:.0%} | {mem} |", flush=True)
+        if len(cost) > 1:
+            ns = np.array(sorted(cost))
+            slope = np.polyfit(np.log(ns), np.log([cost[k] for k in ns]), 1)[0]
+            print(f"| {sim} | cost ∝ N^{slope:.2f} (wall s per simulated s, N = "
+                  f"{', '.join(map(str, ns))}) | | | | | | | | | |")
 
 
 if __name__ == "__main__":

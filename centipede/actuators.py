@@ -34,5 +34,7 @@ class LegActuators:
 
     def advance(self, dt: float) -> None:
         """Integrate the natural angle over one physics step of ``dt`` seconds."""
-        self.natural_angle += self.angular_velocity * dt
-        np.clip(self.natural_angle, -self.angle_limit, self.angle_limit, out=self.natural_angle)
+        angle = self.natural_angle
+        angle += self.angular_velocity * dt
+        np.minimum(angle, self.angle_limit, out=angle)
+        np.maximum(angle, -self.angle_limit, out=angle)

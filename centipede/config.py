@@ -167,6 +167,10 @@ class SimConfig:
     #: start of the step; stable only for short steps) or "implicit" (solved with the
     #: joint-space mass matrix, stable for any step; `centipede.engine.world`).
     springs: str = "explicit"
+    #: Implicit springs: recompute the mass matrix (and factor it) every this many
+    #: physics steps; between, the last one is used. The pose changes by < 1 % of a
+    #: segment length per millisecond of walking.
+    mass_matrix_every: int = 1
     #: Control step (s). 1 ms: legs move 5 mrad per step at V_stance.
     control_dt: float = 1.0e-3
     #: Recording interval (s). 10 ms (100 Hz): ≥ 20 samples per swing.
@@ -313,6 +317,8 @@ def validate(cfg: RunConfig) -> None:
     _nonnegative("sim.settle_time", s.settle_time)
     if s.springs not in ("explicit", "implicit"):
         raise ConfigError("sim.springs", s.springs, "'explicit' or 'implicit'")
+    if s.mass_matrix_every < 1:
+        raise ConfigError("sim.mass_matrix_every", s.mass_matrix_every, "an integer ≥ 1")
     if s.solver_iterations < 1:
         raise ConfigError("sim.solver_iterations", s.solver_iterations, "an integer ≥ 1")
     for name in ("control_dt", "record_dt"):

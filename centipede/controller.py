@@ -61,6 +61,8 @@ class Phase(IntEnum):
     FOLLOW = 2
 
 
+_STANCE, _SWING, _FOLLOW = int(Phase.STANCE), int(Phase.SWING), int(Phase.FOLLOW)
+
 #: Transition rules, in the order of their codes (code k ↔ RULES[k]); "clock" is the
 #: predetermined gait's (`centipede.baseline`) phase change on its timer.
 RULES: tuple[str, ...] = ("A1", "A2", "B1", "B2", "C1", "C2", "C3", "clock")
@@ -165,11 +167,11 @@ class ReflexController:
         # e: unit vector from C_i toward C_i−1 (legs 2…n); projections on it of the
         # front foot, (r_L,i−1 − r_C,i)·e, and of my own foot, (r_L,i − r_C,i)·e
         d = r_c[:-1] - r_c[1:]
-        e = d / np.linalg.norm(d, axis=1, keepdims=True)
+        e = d / np.sqrt(np.einsum("ij,ij->i", d, d))[:, None]
         front_proj = np.einsum("ij,ij->i", r_l[:-1] - r_c[1:], e)
         passed[1:] = np.einsum("ij,ij->i", r_l[1:] - r_c[1:], e) > front_proj
 
-        stance, swing, follow = p == Phase.STANCE, p == Phase.SWING, p == Phase.FOLLOW
+        stance, swing, follow = p == _STANCE, p == _SWING, p == _FOLLOW
         a1 = stance & (x < -c.x_pep)
         a2 = swing & (x > c.x_aep)
         if c.use_contact_rules:
@@ -195,9 +197,9 @@ class ReflexController:
         changed = np.flatnonzero(rule >= 0)
         new_phase = p.copy()
         if changed.size:
-            new_phase[a1 | b1 | c2] = Phase.SWING
-            new_phase[a2 | b2 | c3] = Phase.STANCE
-            new_phase[c1] = Phase.FOLLOW
+            new_phase[a1 | b1 | c2] = _SWING
+            new_phase[a2 | b2 | c3] = _STANCE
+            new_phase[c1] = _FOLLOW
         transitions = Transitions(leg=changed, from_phase=p[changed],
                                   to_phase=new_phase[changed], rule=rule[changed])
         self._phase = new_phase
@@ -213,8 +215,8 @@ class ReflexController:
         c = self.cfg
         omega = np.full(self.n_legs, -c.v_swing)
         omega[wait] = 0.0
-        omega[phase == Phase.STANCE] = c.v_stance
-        omega[phase == Phase.FOLLOW] = c.v_landing
+        omega[phase == _STANCE] = c.v_stance
+        omega[phase == _FOLLOW] = c.v_landing
         return omega
 
     def _lengths(self, phase: np.ndarray, s: SensorSnapshot, e: np.ndarray,
@@ -222,8 +224,8 @@ class ReflexController:
         """Target natural lengths, eq. (3) with our sign of β, clamped (m). ``e`` and
         ``front_proj`` are the geometry of legs 2…n (the head never follows)."""
         c = self.cfg
-        length = np.where(phase == Phase.STANCE, stance_length(c, s.x_l), c.l_bar)
-        follow = np.flatnonzero(phase == Phase.FOLLOW)
+        length = np.where(phase == _STANCE, stance_length(c, s.x_l), c.l_bar)
+        follow = np.flatnonzero(phase == _FOLLOW)
         if follow.size:
             leg_vec = s.r_l[follow] - s.r_c[follow]
             cos_phi = np.einsum("ij,ij->i", leg_vec, e[follow - 1]) / np.linalg.norm(leg_vec, axis=1)

@@ -47,10 +47,29 @@ def _at_clamp(qd: JointCoordinates, sim: SimConfig) -> str | None:
     return None
 
 
+def _physical(q: JointCoordinates, qd: JointCoordinates, pose: BodyPose,
+              contacts: ContactReading, robot: RobotConfig, sim: SimConfig) -> bool:
+    """All checks at once, for the common case (every control step): True if none
+    fails. Comparisons with NaN are False, so non-finite values fail here too."""
+    linear = max(abs(qd.root[0]), abs(qd.root[1]), float(np.abs(qd.leg).max()))
+    angular = max(abs(qd.root[2]), float(np.abs(qd.hip).max()),
+                  float(np.abs(qd.pitch).max()) if qd.pitch.size else 0.0)
+    legs_min, legs_max = float(q.leg.min()), float(q.leg.max())
+    return bool(linear < 0.99 * sim.max_linear_joint_velocity
+                and angular < 0.99 * sim.max_angular_joint_velocity
+                and contacts.max_penetration <= sim.max_penetration
+                and float(np.abs(pose.psi).max()) <= np.pi / 2
+                and legs_min > 0.0 and legs_max <= 2.0 * robot.leg_length_max
+                and np.isfinite(q.root).all() and np.isfinite(q.pitch).all()
+                and np.isfinite(q.hip).all())
+
+
 def divergence_reason(q: JointCoordinates, qd: JointCoordinates, pose: BodyPose,
                       contacts: ContactReading, robot: RobotConfig,
                       sim: SimConfig) -> str | None:
     """None while the state is physical, else a sentence saying what went wrong."""
+    if _physical(q, qd, pose, contacts, robot, sim):
+        return None
     for label, coords in (("position", q), ("velocity", qd)):
         for role in _ROLES:
             values = getattr(coords, role)

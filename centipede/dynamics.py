@@ -28,59 +28,76 @@ from centipede.kinematics import BodyPose
 class MassMatrix:
     """M(pose) for one robot. Masses and radii in the caller's units.
 
-    Point order: T_1, C_1, …, T_N, C_N, T_N+1 (body), then L_1 … L_N (feet).
+    Point order: T_1, C_1, …, T_N, C_N, T_N+1 (body), then L_1 … L_N (feet). J is the
+    mass-weighted Jacobian (x rows, then z rows; M = JᵀJ). The body block A (root x, z,
+    root pitch, pitch_k) moves many points; each leg's columns (hip_i, leg_i) move its
+    foot only, so they are filled on the feet's rows alone and M is assembled by blocks.
     """
 
     def __init__(self, n_legs: int, mass_t: float, mass_c: float, mass_foot: float,
                  body_radius: float, foot_radius: float) -> None:
         n = self.n_legs = n_legs
         self.n_dof = 3 * n + 2
-        self.i_pitch = 3 + np.arange(n - 1)
-        self.i_hip = 3 + (n - 1) + np.arange(n)
-        self.i_leg = 3 + (n - 1) + n + np.arange(n)
         n_body = 2 * n + 1
+        self.n_pts = n_body + n
         body_seg = np.minimum(np.arange(n_body) // 2, n - 1)
         body_mass = np.where(np.arange(n_body) % 2 == 0, mass_t, mass_c)
         seg = np.concatenate((body_seg, np.arange(n)))
-        self.n_pts = n_body + n
-        self.sqrt_mass = np.sqrt(np.concatenate((body_mass, np.full(n, mass_foot))))
-        # revolute columns and which points each one moves
-        self.rev_cols = np.concatenate(([2], self.i_pitch, self.i_hip))
-        below_root = np.ones((self.n_pts, 1), dtype=bool)
-        below_pitch = seg[:, None] >= np.arange(1, n)[None, :]
-        foot_of = np.where(np.arange(self.n_pts) >= n_body, seg, -1)
-        below_hip = foot_of[:, None] == np.arange(n)[None, :]
-        self.below = np.hstack((below_root, below_pitch, below_hip)).astype(float)
-        self.feet = np.arange(n_body, self.n_pts)
-        # spin of the spheres: constant, as w does not depend on the pose
+        sqrt_mass = np.sqrt(np.concatenate((body_mass, np.full(n, mass_foot))))
+        self.sqrt_foot = np.sqrt(mass_foot)
+        # A: root x, root z (every point), root pitch (every point), pitch_k (points of
+        # segments ≥ k); weighted by √m
+        below = np.hstack((np.ones((self.n_pts, 1), dtype=bool),
+                           seg[:, None] >= np.arange(1, n)[None, :]))
+        self.weighted_below = below * sqrt_mass[:, None]
+        self.a = slice(0, n + 2)
+        self.legs = slice(n + 2, 3 * n + 2)
+        self._ja = np.zeros((2 * self.n_pts, n + 2))
+        self._ja[:self.n_pts, 0] = sqrt_mass
+        self._ja[self.n_pts:, 1] = sqrt_mass
+        feet = np.arange(n_body, self.n_pts)
+        self.foot_rows = np.concatenate((feet, self.n_pts + feet))
+        # the feet's rows of the leg columns (hip_1…N, leg_1…N): foot i has hip_i and leg_i
+        self._jl = np.zeros((2 * n, 2 * n))
+        flat = np.arange(4 * n * n).reshape(2 * n, 2 * n)
+        rows, cols = np.arange(n), np.arange(n)
+        self._hip_x, self._hip_z = flat[rows, cols], flat[n + rows, cols]
+        self._leg_x, self._leg_z = flat[rows, n + cols], flat[n + rows, n + cols]
+        # spin of the spheres: constant, as the joints a link turns with do not change
         spin_seg = 0.4 * body_radius**2 * np.bincount(body_seg, weights=body_mass, minlength=n)
         spin_foot = np.full(n, 0.4 * mass_foot * foot_radius**2)
         w = np.zeros((2 * n, self.n_dof))
         w[:, 2] = 1.0
         upstream = np.arange(1, n)[None, :] <= np.arange(n)[:, None]
-        w[:n, self.i_pitch] = upstream
-        w[n:, self.i_pitch] = upstream
-        w[n + np.arange(n), self.i_hip] = 1.0
+        w[:n, 3:n + 2] = upstream
+        w[n:, 3:n + 2] = upstream
+        w[n + np.arange(n), n + 2 + np.arange(n)] = 1.0
         self.spin = (w * np.concatenate((spin_seg, spin_foot))[:, None]).T @ w
-        self._jx = np.zeros((self.n_pts, self.n_dof))
-        self._jz = np.zeros((self.n_pts, self.n_dof))
-        self._jx[:, 0] = 1.0
-        self._jz[:, 1] = 1.0
-        self._points = np.empty((self.n_pts, 2))
+        self._x = np.empty(self.n_pts)
+        self._z = np.empty(self.n_pts)
 
     def __call__(self, pose: BodyPose, leg_angle: np.ndarray) -> np.ndarray:
         """M (3N+2, 3N+2) in role order; ``leg_angle`` (N,) = ψ_i + θ_i (rad)."""
-        n = self.n_legs
-        p = self._points
-        p[0:2 * n + 1:2] = pose.r_t
-        p[1:2 * n:2] = pose.r_c
-        p[2 * n + 1:] = pose.r_l
-        pivots = np.vstack((pose.r_t[:1], pose.r_t[1:n], pose.r_c))
-        jx, jz = self._jx, self._jz
-        jx[:, self.rev_cols] = self.below * (p[:, 1:2] - pivots[None, :, 1])
-        jz[:, self.rev_cols] = self.below * (pivots[None, :, 0] - p[:, 0:1])
-        jx[self.feet, self.i_leg] = -np.sin(leg_angle)
-        jz[self.feet, self.i_leg] = -np.cos(leg_angle)
-        ax = jx * self.sqrt_mass[:, None]
-        az = jz * self.sqrt_mass[:, None]
-        return ax.T @ ax + az.T @ az + self.spin
+        n, m = self.n_legs, self.n_pts
+        x, z = self._x, self._z
+        x[0:2 * n + 1:2], z[0:2 * n + 1:2] = pose.r_t[:, 0], pose.r_t[:, 1]
+        x[1:2 * n:2], z[1:2 * n:2] = pose.r_c[:, 0], pose.r_c[:, 1]
+        x[2 * n + 1:], z[2 * n + 1:] = pose.r_l[:, 0], pose.r_l[:, 1]
+        ja = self._ja
+        # revolute joint at T_k: ∂r/∂q = (z − z_T, −(x − x_T)); pivots T_1 … T_N
+        ja[:m, 2:] = self.weighted_below * (z[:, None] - pose.r_t[None, :n, 1])
+        ja[m:, 2:] = self.weighted_below * (pose.r_t[None, :n, 0] - x[:, None])
+        # hip_i turns foot i about C_i; leg_i slides it along the leg
+        jl = self._jl.reshape(-1)
+        jl[self._hip_x] = self.sqrt_foot * (pose.r_l[:, 1] - pose.r_c[:, 1])
+        jl[self._hip_z] = self.sqrt_foot * (pose.r_c[:, 0] - pose.r_l[:, 0])
+        jl[self._leg_x] = -self.sqrt_foot * np.sin(leg_angle)
+        jl[self._leg_z] = -self.sqrt_foot * np.cos(leg_angle)
+        feet_a = ja[self.foot_rows]
+        out = self.spin.copy()
+        out[self.a, self.a] += ja.T @ ja
+        coupling = feet_a.T @ self._jl
+        out[self.a, self.legs] += coupling
+        out[self.legs, self.a] += coupling.T
+        out[self.legs, self.legs] += self._jl.T @ self._jl
+        return out

@@ -57,19 +57,29 @@ class BodyPose:
 
 
 def forward_kinematics(robot: RobotConfig, q: JointCoordinates) -> BodyPose:
-    """World positions of every point of the robot from its joint positions."""
+    """World positions of every point of the robot from its joint positions.
+
+    Runs twice per control step (sensing, and the implicit springs' mass matrix), so
+    it fills its columns directly instead of stacking temporaries."""
     n = robot.n_legs
-    seg = robot.t_to_c + robot.c_to_t
-    psi = q.root[2] + np.concatenate(([0.0], np.cumsum(q.pitch)))
+    seg, tc = robot.t_to_c + robot.c_to_t, robot.t_to_c
+    psi = np.empty(n)
+    psi[0] = 0.0
+    np.cumsum(q.pitch, out=psi[1:])
+    psi += q.root[2]
     cos_psi, sin_psi = np.cos(psi), np.sin(psi)
     # T_{i+1} − T_i = R_y(ψ_i)·(−seg, 0, 0) = (−seg cos ψ, +seg sin ψ)
-    steps = np.stack((-seg * cos_psi, seg * sin_psi), axis=1)
     r_t = np.empty((n + 1, 2))
     r_t[0] = q.root[:2]
-    np.cumsum(steps, axis=0, out=r_t[1:])
+    np.cumsum(-seg * cos_psi, out=r_t[1:, 0])
+    np.cumsum(seg * sin_psi, out=r_t[1:, 1])
     r_t[1:] += q.root[:2]
-    r_c = r_t[:-1] + np.stack((-robot.t_to_c * cos_psi, robot.t_to_c * sin_psi), axis=1)
+    r_c = np.empty((n, 2))
+    r_c[:, 0] = r_t[:-1, 0] - tc * cos_psi
+    r_c[:, 1] = r_t[:-1, 1] + tc * sin_psi
     leg_angle = psi + q.hip
-    r_l = r_c + np.stack((-q.leg * np.sin(leg_angle), -q.leg * np.cos(leg_angle)), axis=1)
+    r_l = np.empty((n, 2))
+    r_l[:, 0] = r_c[:, 0] - q.leg * np.sin(leg_angle)
+    r_l[:, 1] = r_c[:, 1] - q.leg * np.cos(leg_angle)
     x_l = -q.leg * np.sin(q.hip)
     return BodyPose(r_t=r_t, r_c=r_c, r_l=r_l, psi=psi, x_l=x_l)

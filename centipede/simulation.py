@@ -41,7 +41,7 @@ from centipede.controller import RULES, ControlOutput, Phase, ReflexController, 
 from centipede.divergence import divergence_reason
 from centipede.engine import PybulletWorld
 from centipede.initial_state import InitialState, random_initial_state
-from centipede.kinematics import BodyPose, forward_kinematics
+from centipede.kinematics import BodyPose
 from centipede.manifest import UNITS, git_commit, host, now_iso, package_versions, write_json
 from centipede.recording import Recorder
 from centipede.summary import summarize_files
@@ -242,7 +242,7 @@ class Simulation:
         (time t). False once the run has diverged."""
         cfg, world = self.cfg, self.world
         q, qd = world.joint_state()
-        pose = forward_kinematics(cfg.robot, q)
+        pose = world.pose()
         self._terrain_events(t, pose)
         contacts = world.contacts(pose)
         reason = divergence_reason(q, qd, pose, contacts, cfg.robot, cfg.sim)

@@ -72,7 +72,12 @@ class GridCallback(Callback):
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)
-        table_path, report = aggregate(sweep_dir)
+        try:
+            table_path, report = aggregate(sweep_dir)
+        except Exception:  # Hydra would only warn: say what failed, loudly
+            log.exception("grid %s: the aggregation failed; run `python -m "
+                          "experiments.aggregate %s` to retry it", sweep_dir, sweep_dir)
+            raise
         p = progress(sweep_dir)
         log.info("grid %s finished: %d/%d jobs done, %d failed; %s; report %s", sweep_dir,
                  p["done"], p["total"], len(p["failed"]), table_path, report)

@@ -72,10 +72,15 @@ def read_json_or_empty(path: Path) -> dict[str, Any]:
 
 
 def _read_table(run_dir: Path, name: str) -> pd.DataFrame | None:
+    """The columns of ``TABLE_COLUMNS`` the file has (the analysis reads no others),
+    its strings as categories: a 20 s run's tables stay a few MB."""
     path = run_dir / f"{name}.parquet"
     if not path.exists():
         return None
-    return pq.read_table(path).to_pandas()
+    present = pq.read_schema(path).names
+    columns = [c for c in TABLE_COLUMNS[name] if c in present] + \
+        [c for c in present if c not in TABLE_COLUMNS[name] and name == "terrain_events"]
+    return pq.read_table(path, columns=columns).to_pandas(strings_to_categorical=True)
 
 
 _FLOAT_COLUMNS = {"t", "foot_x", "foot_z", "x_l", "normal_force", "x", "z", "x_start", "x_end"}

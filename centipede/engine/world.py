@@ -28,11 +28,12 @@ Engine traps at centimetre-to-millimetre scale, and what is done about each:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pybullet
+from scipy.linalg.lapack import dpotrf, dpotrs
 
 from centipede.config import RobotConfig, SimConfig
 from centipede.dynamics import MassMatrix
@@ -73,40 +74,55 @@ class ImplicitSprings:
     """
 
     def __init__(self, robot: RobotConfig, units: EngineUnits, layout: "JointLayout",
-                 stiffness: np.ndarray, damping: np.ndarray, h: float) -> None:
-        u_len, u_mass = units.length, units.mass
-        self.geometry = replace(robot, t_to_c=robot.t_to_c * u_len, c_to_t=robot.c_to_t * u_len)
-        self.mass = MassMatrix(robot.n_legs, robot.mass_t * u_mass, robot.mass_c * u_mass,
-                               robot.mass_foot * u_mass, robot.body_radius * u_len,
-                               robot.foot_radius * u_len)
+                 stiffness: np.ndarray, damping: np.ndarray, h: float,
+                 refresh: int = 1) -> None:
+        #: recompute M and its Cholesky factor every this many steps
+        self.refresh = refresh
+        self.mass = MassMatrix(robot.n_legs, robot.mass_t, robot.mass_c, robot.mass_foot,
+                               robot.body_radius, robot.foot_radius)
         self.order = np.concatenate((layout.root, layout.pitch, layout.hip, layout.leg))
         n = robot.n_legs
-        self.slices = (slice(0, 3), slice(3, n + 2), slice(n + 2, 2 * n + 2),
-                       slice(2 * n + 2, 3 * n + 2))
+        # M in SI (from the SI pose the sensing computes anyway) → engine units. The
+        # kinetic energy ½ q̇ᵀMq̇ scales by mass·length²; a sliding coordinate by length,
+        # a turning one not at all: M_ij scales by mass·length² / (Λ_i Λ_j).
+        scale = np.ones(3 * n + 2)
+        scale[[0, 1]] = units.length
+        scale[2 * n + 2:] = units.length
+        self.si_to_engine = units.mass * units.length**2 / np.outer(scale, scale)
         self.k = stiffness[self.order]
         self.d = damping[self.order]
         self.h = h
         self.hh = h * damping[self.order] + h * h * stiffness[self.order]
         self.force_engine = np.zeros(len(self.order))
+        self.diagonal = np.diag_indices(len(self.order))
         self.reset()
 
     def reset(self) -> None:
         """Forget the last step (after the pose was set by hand)."""
         self.v_prev: np.ndarray | None = None
         self.tau_prev = np.zeros(len(self.order))
+        self.steps_since_refresh = 0
 
-    def force(self, q_engine: np.ndarray, v_engine: np.ndarray,
-              rest_engine: np.ndarray) -> np.ndarray:
-        """Joint forces (engine order and units) for the coming step."""
+    def force(self, q_engine: np.ndarray, v_engine: np.ndarray, rest_engine: np.ndarray,
+              pose: BodyPose, hip: np.ndarray) -> np.ndarray:
+        """Joint forces (engine order and units) for the coming step; ``pose`` (SI) and
+        ``hip`` (rad) describe the same state as ``q_engine``."""
         q, v, rest = q_engine[self.order], v_engine[self.order], rest_engine[self.order]
-        root, pitch, hip, leg = (q[sl] for sl in self.slices)
-        pose = forward_kinematics(self.geometry, JointCoordinates(root, pitch, hip, leg))
-        m = self.mass(pose, pose.psi + hip)
+        if self.steps_since_refresh % self.refresh == 0:
+            self.m = self.mass(pose, pose.psi + hip) * self.si_to_engine
+            a_matrix = self.m.copy()
+            a_matrix[self.diagonal] += self.hh
+            # M + H is symmetric positive definite: its Cholesky factor (LAPACK dpotrf)
+            self.chol, info = dpotrf(a_matrix, lower=1, clean=0, overwrite_a=1)
+            if info != 0:
+                raise np.linalg.LinAlgError(f"mass matrix + spring terms not positive "
+                                            f"definite (LAPACK dpotrf info {info})")
+        self.steps_since_refresh += 1
         f = np.zeros_like(v) if self.v_prev is None else \
-            m @ ((v - self.v_prev) / self.h) - self.tau_prev
+            self.m @ ((v - self.v_prev) / self.h) - self.tau_prev
         s = -self.k * (q + self.h * v - rest) - self.d * v
-        m[np.diag_indices_from(m)] += self.hh
-        tau = s - self.hh * np.linalg.solve(m, s + f)
+        a, _ = dpotrs(self.chol, s + f, lower=1)
+        tau = s - self.hh * a
         self.v_prev, self.tau_prev = v, tau
         self.force_engine[self.order] = tau
         return self.force_engine
@@ -157,7 +173,10 @@ class PybulletWorld:
         self.sim = sim
         self.units = ENGINE_UNITS
         self.n_legs = robot.n_legs
+        # per engine state: the raw joint read, its SI coordinates, its pose
         self._state: tuple[np.ndarray, np.ndarray] | None = None
+        self._joints: tuple[JointCoordinates, JointCoordinates] | None = None
+        self._pose: BodyPose | None = None
         self.client = pybullet.connect(pybullet.DIRECT)
         if self.client < 0:
             raise RuntimeError("could not start a PyBullet DIRECT client")
@@ -259,9 +278,19 @@ class PybulletWorld:
         self._damping[lay.leg] = r.leg_damping * u.linear_damping
         self._rest = np.zeros(n_joints)
         self._v_clamps = (v_linear, v_angular)
+        # the URDF tree puts the joints in the order root x, z, pitch, then hip_i,
+        # leg_i, pitch_i+1 per segment: strided slices then read them without copies
+        n = self.n_legs
+        strided = (np.array_equal(lay.root, [0, 1, 2]) and np.array_equal(lay.hip, 3 + 3 * np.arange(n))
+                   and np.array_equal(lay.leg, 4 + 3 * np.arange(n))
+                   and np.array_equal(lay.pitch, 5 + 3 * np.arange(n - 1)))
+        self._root, self._pitch, self._hip, self._leg = (
+            (slice(0, 3), slice(5, 3 * n, 3), slice(3, 3 * n + 1, 3), slice(4, 3 * n + 2, 3))
+            if strided else (lay.root, lay.pitch, lay.hip, lay.leg))
         if self.sim.springs == "implicit":
             self._implicit = ImplicitSprings(r, u, lay, self._stiffness, self._damping,
-                                             self.sim.physics_dt * u.time)
+                                             self.sim.physics_dt * u.time,
+                                             self.sim.mass_matrix_every)
         else:
             self._implicit = None
         self._link_to_foot = {int(j): i for i, j in enumerate(lay.leg)}
@@ -276,7 +305,7 @@ class PybulletWorld:
         for j in self._all:
             pybullet.resetJointState(self.robot_id, j, float(values[j]), 0.0,
                                      physicsClientId=self.client)
-        self._state = None
+        self._state = self._joints = self._pose = None
         if self._implicit is not None:
             self._implicit.reset()
 
@@ -291,11 +320,10 @@ class PybulletWorld:
         return out
 
     def _from_engine_vector(self, values: np.ndarray, scale_length: float) -> JointCoordinates:
-        lay = self.layout
-        root = values[lay.root].astype(float)
+        root = values[self._root].astype(float)
         root[:2] /= scale_length
-        return JointCoordinates(root=root, pitch=values[lay.pitch], hip=values[lay.hip],
-                                leg=values[lay.leg] / scale_length)
+        return JointCoordinates(root=root, pitch=values[self._pitch], hip=values[self._hip],
+                                leg=values[self._leg] / scale_length)
 
     def _read_joints(self) -> tuple[np.ndarray, np.ndarray]:
         """Joint positions and velocities, engine order and units. Read once per engine
@@ -308,10 +336,21 @@ class PybulletWorld:
         return self._state
 
     def joint_state(self) -> tuple[JointCoordinates, JointCoordinates]:
-        """Joint positions and velocities, SI (m, rad; m/s, rad/s)."""
-        q, qd = self._read_joints()
-        u = self.units.length
-        return self._from_engine_vector(q, u), self._from_engine_vector(qd, u)
+        """Joint positions and velocities, SI (m, rad; m/s, rad/s); computed once per
+        engine state."""
+        if self._joints is None:
+            q, qd = self._read_joints()
+            u = self.units.length
+            self._joints = self._from_engine_vector(q, u), self._from_engine_vector(qd, u)
+        return self._joints
+
+    def pose(self) -> BodyPose:
+        """World positions of the robot's points now (SI), by the planar kinematics of
+        its joint coordinates; computed once per engine state (the sensing and the
+        implicit springs share it)."""
+        if self._pose is None:
+            self._pose = forward_kinematics(self.robot, self.joint_state()[0])
+        return self._pose
 
     # -- stepping --------------------------------------------------------------------------
     def step(self, natural_angle: np.ndarray, natural_length: np.ndarray) -> None:
@@ -325,11 +364,11 @@ class PybulletWorld:
         if self._implicit is None:
             force = -self._stiffness * (q - rest) - self._damping * qd
         else:
-            force = self._implicit.force(q, qd, rest)
+            force = self._implicit.force(q, qd, rest, self.pose(), q[self.layout.hip])
         pybullet.setJointMotorControlArray(self.robot_id, self._all, pybullet.TORQUE_CONTROL,
                                            forces=force.tolist(), physicsClientId=self.client)
         pybullet.stepSimulation(physicsClientId=self.client)
-        self._state = None
+        self._state = self._joints = self._pose = None
 
     def contacts(self, pose: BodyPose) -> ContactReading:
         """Normal forces of the robot's contacts with the ground after the last step.

@@ -93,12 +93,15 @@ def expected_jobs(sweep_dir: Path) -> list[list[str]] | None:
 
 
 def parse_overrides(overrides: list[str]) -> dict[str, Any]:
-    """``key=value`` strings as key → typed value (as Hydra types them)."""
+    """``key=value`` strings as key → typed value (as Hydra types them); a list or
+    dict value (e.g. ``terrain.widths=[0.008]``) stays as its text, a category."""
     out: dict[str, Any] = {}
     for text in overrides:
         try:
             o = _PARSER.parse_override(text)
-            out[o.get_key_element().lstrip("+~")] = o.value()
+            value = o.value()
+            out[o.get_key_element().lstrip("+~")] = (
+                text.partition("=")[2] if isinstance(value, (list, dict)) else value)
         except Exception:  # not a plain override: keep the text
             key, _, value = text.partition("=")
             out[key.lstrip("+~")] = value

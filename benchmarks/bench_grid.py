@@ -1,0 +1,48 @@
+"""Throughput of a local grid: runs per minute with 1 and with 2 jobs at once.
+
+    .venv/bin/python -m benchmarks.bench_grid [--runs 8] [--duration 10] [--sim default]
+
+Each measurement is a real multirun through the CLI (Hydra's joblib launcher), the
+wall time from the command's start to its end (aggregation and report included).
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def grid_wall_time(n_jobs: int, runs: int, duration: float, sim: str) -> float:
+    with tempfile.TemporaryDirectory() as tmp:
+        seeds = ",".join(str(s) for s in range(runs))
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "experiments.run", "-m", f"seed={seeds}",
+                        f"sim={sim}", f"sim.duration={duration}",
+                        f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={tmp}/grid"],
+                       cwd=REPO, check=True, capture_output=True)
+        return time.perf_counter() - start
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=8)
+    ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--sim", default="default")
+    args = ap.parse_args()
+    rates = {}
+    for n_jobs in (1, 2):
+        wall = grid_wall_time(n_jobs, args.runs, args.duration, args.sim)
+        rates[n_jobs] = args.runs / wall * 60
+        print(f"{n_jobs} job(s) at once: {args.runs} runs of {args.duration:g} s in "
+              f"{wall:.1f} s → {rates[n_jobs]:.2f} runs/min", flush=True)
+    print(f"2 jobs / 1 job throughput: {rates[2] / rates[1]:.2f}×")
+
+
+if __name__ == "__main__":
+    main()
