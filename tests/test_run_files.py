@@ -110,3 +110,11 @@ def test_sigterm_stops_a_run_with_complete_files(tmp_path):
     assert not list(out.glob("*.partial"))
     legs = pd.read_parquet(out / "legs.parquet")
     assert 0.5 < legs["t"].max() < 60.0
+
+
+def test_run_writes_its_own_report_when_asked(tmp_path):
+    out = tmp_path / "run"
+    res = run_cli("robot.n_legs=6", "sim.duration=1", "report=true", f"hydra.run.dir={out}")
+    assert res.returncode == 0, res.stderr
+    html = (out / "report" / "index.html").read_text()
+    assert "snapshots.png" in html and (out / "report" / "snapshots.png").stat().st_size > 0
