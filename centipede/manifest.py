@@ -77,6 +77,3 @@ def _jsonable(obj: Any) -> Any:
         return str(obj)
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
-
-def read_json(path: Path) -> dict[str, Any]:
-    return json.loads(path.read_text())

@@ -73,13 +73,13 @@ class Terrain:
                 return p
         raise KeyError(f"no ground piece named {name!r}")
 
-    def height_at(self, x: np.ndarray, present: Optional[set[str]] = None) -> np.ndarray:
-        """Top of the highest piece under each x (m), counting only pieces present (at
-        the start, unless ``present`` names them); −inf where there is none."""
+    def height_at(self, x: np.ndarray) -> np.ndarray:
+        """Top of the highest piece present at the start under each x (m); −inf where
+        there is none."""
         x = np.asarray(x, dtype=float)
         top = np.full(x.shape, -np.inf)
         for p in self.pieces:
-            if (p.present if present is None else p.name in present):
+            if p.present:
                 inside = (x >= p.x_start) & (x <= p.x_end)
                 top = np.where(inside, np.maximum(top, p.top), top)
         return top

@@ -1,7 +1,6 @@
 """The engine adapter against the engine itself: springs, contact forces, kinematics,
 the plane, and the limits of PyBullet."""
 
-from dataclasses import replace
 
 import numpy as np
 import pybullet

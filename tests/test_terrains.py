@@ -10,7 +10,7 @@ from centipede.engine import PybulletWorld
 from centipede.kinematics import JointCoordinates
 from conftest import compose_config, run_cli
 from terrains import build_terrain
-from terrains.config import BumpsConfig, GapsConfig, ScaffoldConfig, TerrainConfig
+from terrains.config import BumpsConfig, GapsConfig, ScaffoldConfig
 from terrains.model import REMOVE, RESTORE, EventSchedule, GroundPiece, Terrain, TerrainEvent, \
     restored_top
 from terrains.scenarios import check_layout

@@ -25,8 +25,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from centipede.config import RobotConfig
 from centipede.units import ENGINE_UNITS, EngineUnits
 
@@ -132,14 +130,3 @@ def total_mass(robot: RobotConfig) -> float:
     n = robot.n_legs
     return n * (robot.mass_c + robot.mass_foot) + (n + 1) * robot.mass_t
 
-
-def body_point_offsets(robot: RobotConfig) -> np.ndarray:
-    """x of T_1, C_1, T_2, …, C_N, T_N+1 along the straight body, head at 0 (m)."""
-    n = robot.n_legs
-    seg = robot.t_to_c + robot.c_to_t
-    t = -seg * np.arange(n + 1)
-    c = t[:-1] - robot.t_to_c
-    out = np.empty(2 * n + 1)
-    out[0::2] = t
-    out[1::2] = c
-    return out

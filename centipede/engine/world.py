@@ -39,7 +39,7 @@ from centipede.config import RobotConfig, SimConfig
 from centipede.dynamics import MassMatrix
 from centipede.engine.urdf import robot_urdf
 from centipede.kinematics import BodyPose, JointCoordinates, forward_kinematics
-from centipede.springs import explicit_spectral_radius
+from centipede.springs import explicit_spectral_radius, spring_damper_force
 from centipede.units import ENGINE_UNITS, EngineUnits
 from terrains.model import Terrain
 
@@ -362,7 +362,7 @@ class PybulletWorld:
         rest[lay.leg] = natural_length * self.units.length
         q, qd = self._read_joints()
         if self._implicit is None:
-            force = -self._stiffness * (q - rest) - self._damping * qd
+            force = spring_damper_force(q, qd, rest, self._stiffness, self._damping)
         else:
             force = self._implicit.force(q, qd, rest, self.pose(), q[self.layout.hip])
         pybullet.setJointMotorControlArray(self.robot_id, self._all, pybullet.TORQUE_CONTROL,
