@@ -35,6 +35,9 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def _compose(n_legs: int, duration: float, engine: str = "pybullet"):
+    """The default flat-ground run at N legs; ``engine`` is an engine name, or
+    "mujoco:middle" for MuJoCo with its tree rooted at the middle segment
+    (``engine.tree_root``, docs/engines.md)."""
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 
@@ -44,10 +47,12 @@ def _compose(n_legs: int, duration: float, engine: str = "pybullet"):
     with initialize_config_dir(version_base="1.3", config_dir=str(REPO / "centipede" / "conf")):
         # the ground starts a body length and 0.1 m behind the head (x = 0)
         x_start = -(0.004 * n_legs + 0.1)
+        name, _, root = engine.partition(":")
         cfg = compose(
             "config",
             overrides=[
-                f"engine={engine}",
+                f"engine={name}",
+                *([f"engine.tree_root={root}"] if root else []),
                 f"robot.n_legs={n_legs}",
                 f"sim.duration={duration}",
                 f"terrain.x_start={x_start}",
@@ -148,7 +153,12 @@ def _child(kind: str, n_legs: int, duration: float, engine: str) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--engine", nargs="+", default=["pybullet", "mujoco"])
+    ap.add_argument(
+        "--engine",
+        nargs="+",
+        default=["pybullet", "mujoco"],
+        help='engines: pybullet, mujoco, "mujoco:middle" (MuJoCo rooted at the middle)',
+    )
     ap.add_argument(
         "--legs",
         type=int,
@@ -178,7 +188,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for engine in args.engine:
         cost = {}
-        for n in args.mujoco_legs if engine == "mujoco" else args.legs:
+        for n in args.mujoco_legs if engine.startswith("mujoco") else args.legs:
             duration = args.duration if n <= 41 else max(1.0, args.duration / 5)
             loops = [_child("loop", n, duration, engine) for _ in range(args.repeats)]
             phys = [_child("physics", n, duration, engine) for _ in range(args.repeats)]

@@ -153,6 +153,15 @@ class ReflexController:
         self._phase = initial_phase.astype(np.int8).copy()
         self._phase[self.lost.lost] = _SWING
         self._none = np.zeros(n_legs, dtype=bool)
+        self._no_rule = np.full(n_legs, -1, dtype=np.int8)
+        #: the (read-only, shared) transitions of a control step at which none happens
+        none = np.zeros(0, dtype=np.int8)
+        none.setflags(write=False)
+        leg = np.zeros(0, dtype=np.intp)
+        leg.setflags(write=False)
+        self._no_transitions = Transitions(leg=leg, from_phase=none, to_phase=none, rule=none)
+        #: eq. (1)'s angular velocity of each phase, indexed by its code (rad/s)
+        self._phase_omega = np.array([cfg.v_stance, -cfg.v_swing, cfg.v_landing])
 
     @property
     def phase(self) -> np.ndarray:
@@ -169,11 +178,10 @@ class ReflexController:
         c = self.cfg
         p = self._phase
         x, n_force, r_c, r_l = s.x_l, s.normal_force, s.r_c, s.r_l
-        lost, new_lost, front = self.lost.lost, self.lost.take_new(), self.lost.front
+        lost, new_lost = self.lost.lost, self.lost.take_new()
+        has_front, f = self.lost.has_front, self.lost.front_index
         loaded = n_force > c.n_contact
         unloaded = n_force < c.n_contact
-        has_front = front >= 0
-        f = np.where(has_front, front, 0)
         front_loaded = has_front & loaded[f]
         front_unloaded = has_front & unloaded[f]
         # e: unit vector from C_i toward the base of the leg in front; projections on it
@@ -203,24 +211,28 @@ class ReflexController:
         else:
             c1 = self._none
 
-        rule = np.full(self.n_legs, -1, dtype=np.int8)
-        rule[b1] = _B1
-        rule[a1] = _A1
-        rule[b2] = _B2
-        rule[a2] = _A2
-        rule[c1] = _C1
-        rule[c2] = _C2
-        rule[c3] = _C3
-        rule[new_lost] = LOST
-        changed = np.flatnonzero(rule >= 0)
-        new_phase = p.copy()
-        if changed.size:
-            new_phase[a1 | b1 | c2 | new_lost] = _SWING
-            new_phase[a2 | b2 | c3] = _STANCE
+        to_swing = a1 | b1 | c2 | new_lost
+        to_stance = a2 | b2 | c3
+        if (to_swing | to_stance | c1).any():
+            rule = self._no_rule.copy()
+            rule[b1] = _B1
+            rule[a1] = _A1
+            rule[b2] = _B2
+            rule[a2] = _A2
+            rule[c1] = _C1
+            rule[c2] = _C2
+            rule[c3] = _C3
+            rule[new_lost] = LOST
+            changed = (rule >= 0).nonzero()[0]
+            new_phase = p.copy()
+            new_phase[to_swing] = _SWING
+            new_phase[to_stance] = _STANCE
             new_phase[c1] = _FOLLOW
-        transitions = Transitions(
-            leg=changed, from_phase=p[changed], to_phase=new_phase[changed], rule=rule[changed]
-        )
+            transitions = Transitions(
+                leg=changed, from_phase=p[changed], to_phase=new_phase[changed], rule=rule[changed]
+            )
+        else:  # most control steps: no leg changes phase
+            new_phase, transitions = p, self._no_transitions
         self._phase = new_phase
 
         wait = front_unloaded & (x > c.x_wait) & working if c.use_wait else self._none
@@ -237,12 +249,10 @@ class ReflexController:
         )
 
     def _omega(self, phase: np.ndarray, wait: np.ndarray) -> np.ndarray:
-        """Eq. (1): target angular velocities (rad/s) for the phases and wait flags."""
-        c = self.cfg
-        omega = np.full(self.n_legs, -c.v_swing)
-        omega[wait] = 0.0
-        omega[phase == _STANCE] = c.v_stance
-        omega[phase == _FOLLOW] = c.v_landing
+        """Eq. (1): target angular velocities (rad/s) for the phases and wait flags (a
+        waiting leg holds still only in swing)."""
+        omega = self._phase_omega[phase]
+        omega[wait & (phase == _SWING)] = 0.0
         return omega
 
     def _lengths(
@@ -253,10 +263,12 @@ class ReflexController:
         with one follow)."""
         c = self.cfg
         length = np.where(phase == _STANCE, stance_length(c, s.x_l), c.l_bar)
-        follow = np.flatnonzero(phase == _FOLLOW)
+        follow = (phase == _FOLLOW).nonzero()[0]
         if follow.size:
             leg_vec = s.r_l[follow] - s.r_c[follow]
-            cos_phi = np.einsum("ij,ij->i", leg_vec, e[follow]) / np.linalg.norm(leg_vec, axis=1)
+            # |leg_vec| as np.linalg.norm computes it (the same bits), without its overhead
+            norm = np.sqrt(np.add.reduce(leg_vec * leg_vec, axis=1))
+            cos_phi = np.einsum("ij,ij->i", leg_vec, e[follow]) / norm
             guarded = np.where(cos_phi >= 0.0, 1.0, -1.0) * np.maximum(
                 np.abs(cos_phi), c.cos_phi_min
             )

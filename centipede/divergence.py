@@ -67,23 +67,24 @@ def _physical(
     sim: SimConfig,
 ) -> bool:
     """All checks at once, for the common case (every control step): True if none
-    fails. Comparisons with NaN are False, so non-finite values fail here too."""
-    linear = max(abs(qd.root[0]), abs(qd.root[1]), float(np.abs(qd.leg).max()))
-    angular = max(
-        abs(qd.root[2]),
-        float(np.abs(qd.hip).max()),
-        float(np.abs(qd.pitch).max()) if qd.pitch.size else 0.0,
-    )
-    legs_min, legs_max = float(q.leg.min()), float(q.leg.max())
+    fails. Comparisons with NaN are False, so non-finite values fail here too: each
+    check compares its values one by one (a NaN pitch makes ψ NaN), never through
+    Python's ``max``, which skips a NaN that is not its first argument."""
+    linear = 0.99 * sim.max_linear_joint_velocity
+    angular = 0.99 * sim.max_angular_joint_velocity
+    r = qd.root
     return bool(
-        linear < 0.99 * sim.max_linear_joint_velocity
-        and angular < 0.99 * sim.max_angular_joint_velocity
+        abs(r[0]) < linear
+        and abs(r[1]) < linear
+        and abs(r[2]) < angular
+        and np.abs(qd.leg).max() < linear
+        and np.abs(qd.hip).max() < angular
+        and (not qd.pitch.size or np.abs(qd.pitch).max() < angular)
         and contacts.max_penetration <= sim.max_penetration
-        and float(np.abs(pose.psi).max()) <= np.pi / 2
-        and legs_min > 0.0
-        and legs_max <= 2.0 * robot.leg_length_max
+        and np.abs(pose.psi).max() <= np.pi / 2
+        and q.leg.min() > 0.0
+        and q.leg.max() <= 2.0 * robot.leg_length_max
         and np.isfinite(q.root).all()
-        and np.isfinite(q.pitch).all()
         and np.isfinite(q.hip).all()
     )
 

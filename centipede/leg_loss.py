@@ -50,7 +50,11 @@ def front_neighbours(lost: np.ndarray, mode: str) -> np.ndarray:
 class LostLegs:
     """Which of n legs are lost, and which were lost since the controller last looked.
 
-    ``lost`` (n,) bool; ``front`` (n,) the leg in front of each (`front_neighbours`).
+    ``lost`` (n,) bool; ``front`` (n,) the leg in front of each (`front_neighbours`);
+    ``has_front`` (n,) bool, ``front >= 0``; ``front_index`` (n,) ``front`` with 0 where
+    there is none (an index that is safe to gather with, its entries then masked). The
+    derived arrays change only when a leg is lost, so the controllers read them instead
+    of recomputing them at every control step.
     """
 
     def __init__(self, n_legs: int, lost_from_start: list[int], mode: str) -> None:
@@ -58,17 +62,26 @@ class LostLegs:
         self.lost = np.zeros(n_legs, dtype=bool)
         self.lost[np.asarray(lost_from_start, dtype=np.int64)] = True
         self._new = np.zeros(n_legs, dtype=bool)
-        self.front = front_neighbours(self.lost, mode)
+        self._none = np.zeros(n_legs, dtype=bool)
+        self._none.setflags(write=False)
+        self._neighbours()
+
+    def _neighbours(self) -> None:
+        self.front = front_neighbours(self.lost, self.mode)
+        self.has_front = self.front >= 0
+        self.front_index = np.where(self.has_front, self.front, 0)
 
     def lose(self, legs: list[int]) -> None:
         """Lose the 0-based ``legs`` now; the next `take_new` reports them."""
         idx = np.asarray(legs, dtype=np.int64)
         self._new[idx] |= ~self.lost[idx]
         self.lost[idx] = True
-        self.front = front_neighbours(self.lost, self.mode)
+        self._neighbours()
 
     def take_new(self) -> np.ndarray:
-        """(n,) bool of the legs lost since the last call (then forgotten)."""
+        """(n,) bool of the legs lost since the last call (then forgotten); read-only."""
+        if not self._new.any():
+            return self._none
         new = self._new.copy()
         self._new[:] = False
         return new

@@ -62,6 +62,8 @@ from terrains.model import RESTORE, EventSchedule, Terrain, restored_top
 
 log = logging.getLogger(__name__)
 
+#: Phase.SWING as a plain int (an IntEnum's attribute lookup costs µs per control step).
+_SWING = int(Phase.SWING)
 #: Samples per recorded batch: with the default 100 Hz, one batch per simulated second.
 _BATCH_SAMPLES = 100
 _REPO = Path(__file__).resolve().parents[1]
@@ -428,7 +430,7 @@ class Simulation:
         )
         if reason is None:
             out = self.controller.step(snapshot)
-            self.waiting = out.wait & (out.phase == Phase.SWING)
+            self.waiting = out.wait & (out.phase == _SWING)
             world.command(out.angular_velocity, out.length, out.natural_angle)
             self.cmd_angular_velocity, self.cmd_length = out.angular_velocity, out.length
             self._record_events(t, out, pose)

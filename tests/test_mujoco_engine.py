@@ -1,6 +1,8 @@
 """The MuJoCo adapter against MuJoCo itself: springs, sensing, the plane, the step
 bound, engine warnings, and robots as long as real centipedes."""
 
+from dataclasses import replace
+
 import mujoco
 import numpy as np
 import pytest
@@ -9,7 +11,7 @@ from spring_statics import HIP_REST, LEG_REST, N_LEGS, POSE, PROFILE, assert_spr
 
 from centipede.config import MujocoConfig, RobotConfig, SimConfig
 from centipede.engine import UnstableStepError
-from centipede.engine.mujoco_world import MujocoWorld
+from centipede.engine.mujoco_world import MujocoWorld, root_segment
 from centipede.engine.robot_model import total_mass
 from centipede.initial_state import random_initial_state
 from centipede.kinematics import JointCoordinates, forward_kinematics
@@ -163,10 +165,17 @@ def test_sensed_force_of_a_foot_is_the_sum_of_its_contacts_also_on_a_seam():
     assert sensed.sum() == pytest.approx(total_mass(robot) * SimConfig().gravity, rel=1e-3)
 
 
-def test_robot_stays_in_the_plane_and_the_kinematics_match_the_engine():
-    """Over 0.5 s of walking the numpy kinematics the controller sees equal MuJoCo's own
-    site positions (to 1e-12 m), and every body has y = 0 exactly."""
-    cfg = compose_config("engine=mujoco", "robot.n_legs=8", "seed=3")
+@pytest.mark.parametrize("tree_root", ["head", "middle"])
+def test_robot_stays_in_the_plane_and_the_kinematics_match_the_engine(tree_root):
+    """Over 0.5 s of walking, the head-rooted joint coordinates the adapter reports give,
+    through the numpy kinematics, MuJoCo's own site positions (to 1e-12 m: a wrong sign
+    of a front pitch joint or a wrong root of a middle-rooted tree, `root_segment`,
+    would be off by the leg's millimetres); the head's velocity equals MuJoCo's own
+    velocity of T_1 and of the head segment (`mj_objectVelocity`; the head moves at
+    ≥ 1 mm/s; to 1e-12 m/s and 1e-9 rad/s); and every body has y = 0 exactly."""
+    cfg = compose_config(
+        "engine=mujoco", "robot.n_legs=8", "seed=3", f"engine.tree_root={tree_root}"
+    )
     terrain = build_terrain(cfg.terrain)
     init = random_initial_state(
         cfg.robot,
@@ -177,18 +186,31 @@ def test_robot_stays_in_the_plane_and_the_kinematics_match_the_engine():
     )
     world = MujocoWorld(cfg.robot, cfg.sim, cfg.engine, terrain)
     world.set_pose(init.pose, init.pose.hip, init.natural_length)
+    assert world._r == root_segment(8, tree_root) == {"head": 1, "middle": 4}[tree_root]
+    np.testing.assert_allclose(world.joint_state()[0].pitch, init.pose.pitch, atol=1e-15)
     world.command(np.full(8, 5.0), init.natural_length)
     m, d = world.model, world.data
+    site = lambda name: d.site_xpos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, name)]  # noqa: E731
+    head_site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "T_1")
+    head_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "seg_1")
+    moved = 0.0
     for _ in range(50):
         world.advance(round(cfg.sim.control_dt / cfg.engine.physics_dt))
-        mujoco.mj_kinematics(m, d)
-        assert np.all(d.xpos[:, 1] == 0.0)
+        q, qd = world.joint_state()
         pose = world.pose()
-        site = lambda name: d.site_xpos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, name)]  # noqa: E731
+        mujoco.mj_forward(m, d)  # MuJoCo's positions and velocities of the current state
+        assert np.all(d.xpos[:, 1] == 0.0)
         for i in range(8):
             np.testing.assert_allclose(site(f"C_{i + 1}")[[0, 2]], pose.r_c[i], atol=1e-12)
             np.testing.assert_allclose(site(f"L_{i + 1}")[[0, 2]], pose.r_l[i], atol=1e-12)
             np.testing.assert_allclose(site(f"T_{i + 1}")[[0, 2]], pose.r_t[i], atol=1e-12)
+        v = np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, head_site, v, 0)
+        np.testing.assert_allclose(qd.root[:2], v[[3, 5]], atol=1e-12)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, head_body, v, 0)
+        assert qd.root[2] == pytest.approx(v[1], abs=1e-9)
+        moved = max(moved, float(np.abs(qd.root[:2]).max()))
+    assert moved > 1e-3, "the head should move (m/s), or the velocity check says nothing"
 
 
 def test_a_step_that_would_explode_is_refused():
@@ -252,3 +274,44 @@ def test_same_seed_same_bits_across_processes(tmp_path):
         assert res.returncode == 0, res.stderr
     for table in ("legs.parquet", "body.parquet", "events.parquet"):
         assert (tmp_path / "a" / table).read_bytes() == (tmp_path / "b" / table).read_bytes()
+
+
+def test_middle_rooted_tree_integrates_the_same_dynamics_as_a_head_rooted_one():
+    """MuJoCo's tree can be rooted at the middle segment for speed (`root_segment`). The
+    mechanism is the same whatever the root, but a first-order integrator steps
+    positions linearly in its own coordinates, so two trees take different discrete
+    steps of the same equations of motion: their difference must shrink with the step,
+    in proportion to it. In the air (the robot 5 mm up, legs commanded as if walking,
+    20 ms, no contact to make the motion discontinuous) the joint coordinates differ by
+    6.6e-8 at 0.25 ms and 1.6e-8 at a quarter of it (ratio 0.246; first order: 0.25).
+    A wrong sign, mass or spring constant on either side of the root would leave a
+    difference that does not shrink with the step.
+
+    (With contacts no such comparison holds: a 1e-12 m nudge of one tree's height moves
+    its feet by 8e-7 m within 1 ms of landing, as much as changing the tree does;
+    contact forces are checked by the statics and sensing tests above.)"""
+    cfg = compose_config("engine=mujoco", "robot.n_legs=8", "seed=3")
+    terrain = build_terrain(cfg.terrain)
+    init = random_initial_state(
+        cfg.robot, cfg.controller, terrain, np.random.default_rng(cfg.seed), 0.0
+    )
+    lifted = replace(init.pose, root=init.pose.root + [0.0, 5e-3, 0.0])
+    difference = {}
+    for dt in (2.5e-4, 6.25e-5):
+        worlds = []
+        for root in ("middle", "head"):
+            engine = replace(cfg.engine, physics_dt=dt, tree_root=root)
+            world = MujocoWorld(cfg.robot, cfg.sim, engine, terrain)
+            world.set_pose(lifted, init.pose.hip, init.natural_length)
+            world.command(np.where(init.phase == 0, 5.0, -5.0), init.natural_length)
+            world.advance(round(20e-3 / dt))
+            assert world.data.ncon == 0, "the robot must still be in the air"
+            worlds.append(world)
+        assert (worlds[0]._r, worlds[1]._r) == (4, 1)
+        (q_mid, _), (q_head, _) = (w.joint_state() for w in worlds)
+        difference[dt] = max(
+            float(np.abs(getattr(q_mid, role) - getattr(q_head, role)).max())
+            for role in ("root", "pitch", "hip", "leg")
+        )
+    assert 0.0 < difference[2.5e-4] < 1e-7
+    assert difference[6.25e-5] / difference[2.5e-4] == pytest.approx(0.25, abs=0.05)

@@ -98,3 +98,20 @@ def test_stream_cut_mid_batch_keeps_the_complete_batches(tmp_path):
     assert table.num_rows == 50
     assert table.schema.remove_metadata() == EVENTS_SCHEMA
     assert isinstance(table.column("rule").type, type(pa.string()))
+
+
+def test_arrow_returns_freed_memory_unless_the_user_chose_a_pool():
+    """Importing the package makes Arrow use the system allocator (its default,
+    mimalloc, kept ≈ 20 MB of freed table memory in a 20 s run: issue 9's ≤ 250 MB
+    peak, `centipede/__init__.py`); a pool the user set in the environment stays."""
+    import os
+    import subprocess
+    import sys
+
+    code = "import centipede, pyarrow; print(pyarrow.default_memory_pool().backend_name)"
+    env = {k: v for k, v in os.environ.items() if k != "ARROW_DEFAULT_MEMORY_POOL"}
+    ours = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert ours.stdout.strip() == "system", ours.stderr
+    env["ARROW_DEFAULT_MEMORY_POOL"] = "mimalloc"
+    theirs = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert theirs.stdout.strip() == "mimalloc", theirs.stderr

@@ -56,7 +56,17 @@ Engine traps at millimetre scale, and what is done about each:
   (`_log_mujoco_warning`), and the run reports the warning itself as its divergence;
 - sensing: the normal force on each foot and body point is a ``touch`` sensor on a site
   around it (the sum of the normal forces of the contacts inside the site), computed in
-  C; the deepest penetration is the most negative ``d.contact.dist``.
+  C; the deepest penetration is the most negative ``d.contact.dist``;
+- a serial chain is the worst case of MuJoCo's joint-space mass matrix (a joint's row
+  couples it to every joint up to the root, so the fill grows as N²). With
+  ``engine.tree_root = "middle"`` the tree is rooted at the middle segment
+  (`root_segment`), halving the branches; the joints are still reported in the
+  head-rooted coordinates of `JointCoordinates` (the pitch joints in front of the root
+  turn the other way, and the root becomes the head's T_1). The two trees are the same
+  mechanism, but a first-order step is linear in its own coordinates, so they take
+  different discrete steps of the same equations: the difference is of the order of the
+  integration error and shrinks with the step (tested). That is still enough to change
+  which seeds cross a marginal obstacle, so the validated default stays "head".
 """
 
 from __future__ import annotations
@@ -155,6 +165,18 @@ def soft_solimp(engine: MujocoConfig) -> list[float]:
     return [engine.contact_dmax, engine.contact_dmax, engine.contact_width, 0.5, 2.0]
 
 
+def root_segment(n_legs: int, tree_root: str) -> int:
+    """The segment (1-based) MuJoCo's kinematic tree is rooted at (``engine.tree_root``).
+
+    Same mechanism, shorter branches: MuJoCo's joint-space mass matrix is dense along
+    each branch (a joint's row couples it to every joint between it and the root), and
+    its factorisation and the Newton solver's Hessian cost grow with that fill. Rooted at
+    the head, a 20-leg chain fills 813 entries; rooted in the middle, 543 — the step of a
+    robot standing on all its feet falls from 76 to 57 µs at 20 legs and from 291 to
+    233 µs at 41 (2026-12-16, one process, `benchmarks/README.md`)."""
+    return 1 if tree_root == "head" else (n_legs + 1) // 2
+
+
 def robot_geoms(robot: RobotConfig) -> list[tuple[str, bool]]:
     """(name, is a foot) of every collision geom of the robot."""
     geoms = [(p.name, False) for i in range(1, robot.n_legs + 1) for p in segment_points(robot, i)]
@@ -236,22 +258,34 @@ def build_spec(
     slide, hinge = mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE
     seg = segment_length(robot)
     pitch_k, pitch_c = pitch_constants(robot)
-    parent = spec.worldbody
-    for i in range(1, robot.n_legs + 1):
-        body = parent.add_body(name=f"seg_{i}", pos=[0.0 if i == 1 else -seg, 0.0, 0.0])
-        if i == 1:
+    r = root_segment(robot.n_legs, engine.tree_root)
+    bodies: dict[int, mujoco.MjsBody] = {}
+    # the root segment, then the segments in front of it (each the parent of the one
+    # ahead), then those behind; segment i's frame is at T_i either way
+    for i in [r, *range(r - 1, 0, -1), *range(r + 1, robot.n_legs + 1)]:
+        if i == r:
+            body = spec.worldbody.add_body(name=f"seg_{i}")
             body.add_joint(name="root_x", type=slide, axis=[1, 0, 0])
             body.add_joint(name="root_z", type=slide, axis=[0, 0, 1])
             body.add_joint(name="root_pitch", type=hinge, axis=[0, 1, 0])
         else:
+            # the pitch spring at T_j joins segments j − 1 and j: behind the root it
+            # turns segment j (its frame at T_j), in front of it segment j − 1 (the
+            # joint at T_j, one segment length behind that segment's own T)
+            j = i if i > r else i + 1
+            body = bodies[i - 1 if i > r else i + 1].add_body(
+                name=f"seg_{i}", pos=[-seg if i > r else seg, 0.0, 0.0]
+            )
             body.add_joint(
-                name=f"pitch_{i}",
+                name=f"pitch_{j}",
                 type=hinge,
                 axis=[0, 1, 0],
-                stiffness=[float(pitch_k[i - 2]), 0.0, 0.0],
+                pos=[0.0 if i > r else -seg, 0.0, 0.0],
+                stiffness=[float(pitch_k[j - 2]), 0.0, 0.0],
                 springref=0.0,
-                damping=[float(pitch_c[i - 2]), 0.0, 0.0],
+                damping=[float(pitch_c[j - 2]), 0.0, 0.0],
             )
+        bodies[i] = body
         add_points(body, segment_points(robot, i), robot.body_friction)
         foot = body.add_body(name=f"foot_{i}", pos=[-robot.t_to_c, 0.0, 0.0])
         foot.add_joint(
@@ -263,7 +297,6 @@ def build_spec(
         # the foot sphere sits at the body origin; the slide moves the body along the
         # leg, so its qpos is the leg length itself (as in the URDF)
         add_points(foot, [foot_point(robot, i)], robot.foot_friction)
-        parent = body
 
     for i in range(1, robot.n_legs + 1):
         hip = spec.add_actuator(
@@ -320,26 +353,19 @@ class MujocoWorld:
         }
         qadr = m.jnt_qposadr
         jid = lambda name: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)  # noqa: E731
+        # a planar chain has one DOF per joint: qpos and qvel share their addresses
+        assert m.nq == m.nv == 3 * n + 2
         self._root = np.array([qadr[jid(k)] for k in ("root_x", "root_z", "root_pitch")])
         self._pitch = np.array([qadr[jid(f"pitch_{i}")] for i in range(2, n + 1)], dtype=int)
         self._hip = np.array([qadr[jid(f"hip_{i}")] for i in range(1, n + 1)])
         self._leg = np.array([qadr[jid(f"leg_{i}")] for i in range(1, n + 1)])
-        # a planar chain has one DOF per joint: qpos and qvel share their addresses, in
-        # the tree's order root x, z, pitch, then hip_i, leg_i, pitch_i+1 per segment, so
-        # strided slices read each role without an index array
-        assert m.nq == m.nv == 3 * n + 2
-        assert (
-            np.array_equal(self._root, [0, 1, 2])
-            and np.array_equal(self._hip, 3 + 3 * np.arange(n))
-            and np.array_equal(self._leg, 4 + 3 * np.arange(n))
-            and np.array_equal(self._pitch, 5 + 3 * np.arange(n - 1))
-        )
-        self._slices = (
-            slice(0, 3),
-            slice(5, 3 * n, 3),
-            slice(3, 3 * n + 1, 3),
-            slice(4, 3 * n + 2, 3),
-        )
+        #: The tree is rooted at segment r (`root_segment`): the pitch joints at T_2 … T_r
+        #: turn the segment in front of them, so their angle is minus the pitch of
+        #: `JointCoordinates` (segment j relative to segment j − 1).
+        self._r = r = root_segment(n, engine.tree_root)
+        self._pitch_sign = np.where(np.arange(2, n + 1) <= r, -1.0, 1.0)
+        self._head_site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "T_1")
+        self._seg = segment_length(robot)
         sensor = {
             mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SENSOR, s): m.sensor_adr[s]
             for s in range(m.nsensor)
@@ -379,8 +405,11 @@ class MujocoWorld:
         natural_length = q.leg if natural_length is None else natural_length
         d = self.data
         mujoco.mj_resetData(self.model, d)
-        d.qpos[self._root] = q.root
-        d.qpos[self._pitch] = q.pitch
+        # the root is segment r's T and pitch; the joints in front of it turn the other way
+        pose = forward_kinematics(self.robot, q)
+        r = self._r
+        d.qpos[self._root] = [pose.r_t[r - 1, 0], pose.r_t[r - 1, 1], pose.psi[r - 1]]
+        d.qpos[self._pitch] = self._pitch_sign * q.pitch
         d.qpos[self._hip] = q.hip
         d.qpos[self._leg] = q.leg
         d.qvel[:] = 0.0
@@ -410,20 +439,52 @@ class MujocoWorld:
         return self.data.act.copy()
 
     def joint_state(self) -> tuple[JointCoordinates, JointCoordinates]:
+        """Joint positions and velocities in the head-rooted coordinates of
+        `JointCoordinates`. Rooted at the head, MuJoCo's own coordinates are those;
+        rooted further back (`root_segment`) the pitch joints in front of the root
+        change sign, and the root becomes the head's T_1 and pitch — its position from
+        MuJoCo's own site, its velocity by the chain rule along the segments in front."""
         if self._joints is None:
-            root, pitch, hip, leg = self._slices
-            # copies, never views of the engine's live buffers
-            q, v = self.data.qpos.copy(), self.data.qvel.copy()
-            self._joints = (
-                JointCoordinates(root=q[root], pitch=q[pitch], hip=q[hip], leg=q[leg]),
-                JointCoordinates(root=v[root], pitch=v[pitch], hip=v[hip], leg=v[leg]),
-            )
+            self._joints = self._head_rooted()
         return self._joints
 
     def pose(self) -> BodyPose:
         if self._pose is None:
             self._pose = forward_kinematics(self.robot, self.joint_state()[0])
         return self._pose
+
+    def _head_rooted(self) -> tuple[JointCoordinates, JointCoordinates]:
+        d, n, r = self.data, self.n_legs, self._r
+        # fancy indexing copies: nothing returned is a view of the engine's live buffers
+        qpos, qvel = d.qpos, d.qvel
+        pitch, pitch_v = qpos[self._pitch], qvel[self._pitch]
+        root, root_v = qpos[self._root], qvel[self._root]
+        if r > 1:
+            pitch *= self._pitch_sign
+            pitch_v *= self._pitch_sign
+            mujoco.mj_kinematics(self.model, d)
+            # ψ_i = ψ_r + Σ_{j=r+1..i} pitch_j − Σ_{j=i+1..r} pitch_j, and its rate alike
+            psi, psi_v = np.zeros(n), np.zeros(n)
+            np.cumsum(pitch, out=psi[1:])
+            np.cumsum(pitch_v, out=psi_v[1:])
+            psi += root[2] - psi[r - 1]
+            psi_v += root_v[2] - psi_v[r - 1]
+            # T_1 = T_r + Σ_{i<r} seg·(cos ψ_i, −sin ψ_i), and its velocity term by term
+            front, w = psi[: r - 1], self._seg * psi_v[: r - 1]
+            head = d.site_xpos[self._head_site]
+            root = np.array([head[0], head[2], psi[0]])
+            root_v = np.array(
+                [
+                    root_v[0] - float(np.dot(w, np.sin(front))),
+                    root_v[1] - float(np.dot(w, np.cos(front))),
+                    psi_v[0],
+                ]
+            )
+        hip, leg = self._hip, self._leg
+        return (
+            JointCoordinates(root=root, pitch=pitch, hip=qpos[hip], leg=qpos[leg]),
+            JointCoordinates(root=root_v, pitch=pitch_v, hip=qvel[hip], leg=qvel[leg]),
+        )
 
     def contacts(self, pose: BodyPose) -> ContactReading:
         d = self.data
@@ -441,7 +502,9 @@ class MujocoWorld:
         velocities — after which it has reset the state —, a full contact arena, a
         singular inertia), as a sentence; None when it raised none."""
         counts = self._warning_counts
-        if counts.sum() == self._warnings_seen.sum():
+        # the counters are a strided view into MuJoCo's struct: its bytes compare in
+        # 0.2 µs, an elementwise comparison takes ≈ 6 µs (every control step)
+        if counts.tobytes() == self._warnings_seen.tobytes():
             return None
         new = np.flatnonzero(counts > self._warnings_seen)
         self._warnings_seen = counts.copy()

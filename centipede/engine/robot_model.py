@@ -12,7 +12,9 @@ Kinematic tree (MODEL.md §2, paper Fig. 4), head first, every rotation about +y
 behind it); the last segment also carries T_N+1. A foot carries L_i. Point masses are
 modelled as small solid spheres (their collision spheres), so every moving part has a
 positive inertia. Joint order (both engines): root x, z, pitch, then hip_i, leg_i,
-pitch_i+1 per segment.
+pitch_i+1 per segment. MuJoCo can build the same mechanism rooted at the middle segment
+(``engine.tree_root``, `centipede.engine.mujoco_world.root_segment`) and reports its
+joints in these head-rooted coordinates either way.
 """
 
 from __future__ import annotations
