@@ -57,6 +57,28 @@ def test_each_check_names_what_and_where():
     assert divergence_reason(q, qd, pose, c, ROBOT, SIM).startswith("leg 4 has length")
 
 
+@pytest.mark.parametrize(
+    "role, k, name",
+    [
+        ("root", 0, "root_x"),
+        ("root", 1, "root_z"),
+        ("root", 2, "root_pitch"),
+        ("pitch", 2, "pitch joint T_4"),
+        ("hip", 3, "hip of leg 4"),
+        ("leg", 1, "leg of leg 2"),
+    ],
+)
+def test_a_non_finite_velocity_anywhere_is_a_divergence(role, k, name):
+    """Every joint velocity is checked, not only the largest: Python's ``max`` returns
+    its first argument when a later one is NaN (``max(0.0, nan) == 0.0``), so a check
+    taking the max of the root's speeds would pass a NaN vertical speed."""
+    q, qd, pose, c = _state()
+    values = {r: getattr(qd, r).copy() for r in ("root", "pitch", "hip", "leg")}
+    values[role][k] = np.nan
+    bad = JointCoordinates(**values)
+    assert divergence_reason(q, bad, pose, c, ROBOT, SIM) == f"non-finite joint velocity at {name}"
+
+
 def test_a_run_that_hits_the_velocity_clamp_stops_and_keeps_its_data(tmp_path):
     """A clamp of 20 rad/s on the rotating joints is above V_stance and V_swing (5 rad/s)
     but below V_landing (15 rad/s) plus the spring's catch-up, so the robot walks until
