@@ -88,6 +88,9 @@ def _value(hint: typing.Any, default: typing.Any) -> st.SearchStrategy[typing.An
         return st.one_of(st.none(), _number(0.5))
     if origin is list:
         return st.lists(_number(default[0] if default else 1e-3), max_size=4)
+    if hint is typing.Any and isinstance(default, float):
+        # a number or a list of them (`GapsConfig.width`: one width, or one per gap)
+        return st.one_of(_number(default), st.lists(_number(default), max_size=4))
     raise AssertionError(f"no strategy for a field of type {hint!r}: add one")
 
 
