@@ -1,0 +1,38 @@
+# @package _global_
+# What sets the gait, quantified: Sobol' indices (Saltelli design, SALib) of the four
+# constants the Morris screening ranked highest for the wave number W and the foothold
+# spacing d, on flat ground, MuJoCo.
+#   centipede-run -m +experiment=sensitivity_sobol hydra.launcher.n_jobs=2   (192 runs)
+#   centipede-sensitivity results/multirun/sensitivity_sobol                 (again, by hand)
+# docs/gait.md §2 has the result; the ranges are the Morris design's (their reasons are
+# in sensitivity_morris.yaml), so the two studies describe the same region.
+defaults:
+  - override /engine: mujoco
+  - override /hydra/sweeper: design
+
+# 12 s as in the Morris design: the analysis window is the last half (6 s ≈ 18 step
+# cycles at the default 0.33 s period), after Section 4's few-second convergence.
+sim:
+  duration: 12.0
+report_metrics: [wave_number_lags, foothold_spacing_mean, speed, duty_factor]
+
+hydra:
+  sweep:
+    dir: ${oc.env:CENTIPEDE_RESULTS,results}/multirun/sensitivity_sobol
+  sweeper:
+    design:
+      method: sobol
+      seed: 0
+      # Saltelli design without second-order terms: N (k + 2) = 32 × 6 = 192 points.
+      # N = 32 is the smallest power of two that puts the run count in the ≈ 100–200
+      # the study can afford on two cores (N = 16: 96 points, intervals ≈ √2 wider).
+      samples: 32
+      # The four: β and the leg-base mass are in both the W and the d top four of the
+      # Morris screening (docs/gait.md §2), V_stance is W's first and x_wait d's first.
+      # V_swing (d's second) ties x_wait within their intervals and is left at its
+      # default. Ranges: the Morris design's, unchanged.
+      parameters:
+        controller.beta: [1.0e-3, 2.5e-3]
+        robot.mass_c: [4.5e-5, 1.2e-4]
+        controller.v_stance: [2.5, 10.0]
+        controller.x_wait: [0.69e-3, 2.76e-3]
