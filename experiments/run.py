@@ -28,7 +28,8 @@ Without ``resume=true`` a job refuses to overwrite any finished run.
 
 A directory another process is writing is refused (exit 2; `centipede.run_dir.claim`)
 and left untouched. ``objective=<summary key>`` makes the task return that number (for
-sweepers that optimise, e.g. Optuna; a run without it scores NaN).
+sweepers that optimise, e.g. Optuna; a run without it scores NaN), or a composite of
+the summary named in `centipede.analysis.animal.OBJECTIVES` (``animal_distance``).
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
+from centipede.analysis.animal import OBJECTIVES
 from centipede.config import ConfigError, RunConfig, as_dict, register_configs
 from centipede.manifest import write_json
 from centipede.run_dir import RunDirBusy, RunDirUnwritable, run_state
@@ -90,6 +92,10 @@ def finished_summary(out_dir: Path, cfg: RunConfig | None = None) -> dict[str, A
 
 
 def _objective(summary: dict[str, Any], key: str) -> float:
+    """The summary's number ``key``, or the composite of that name computed from the
+    summary (`centipede.analysis.animal.OBJECTIVES`); NaN if it has none."""
+    if key in OBJECTIVES:
+        return OBJECTIVES[key](summary)
     value = summary.get(key)
     return float(value) if isinstance(value, (int, float)) and math.isfinite(value) else math.nan
 

@@ -46,6 +46,7 @@ from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import OmegaConf
 
+from centipede.analysis.animal import OBJECTIVES
 from centipede.analysis.definitions import METRICS, SUMMARY_KEYS
 from centipede.analysis.metrics import has_metrics
 from centipede.analysis.run_files import read_json_or_empty
@@ -297,6 +298,11 @@ def aggregate_figures(
     conditions = condition_parameters(df, swept)
     out = []
     metrics = report_metrics(df, settings)
+    composite = OBJECTIVES.get(settings["objective"] or "")
+    if composite is not None and settings["objective"] not in df:
+        # a composite objective is not a summary column: the value each job returned
+        # is recomputed from its row, by the same function
+        df = df.assign(**{settings["objective"]: [composite(r) for r in df.to_dict("records")]})
     if settings["optuna"] and settings["objective"] in df:
         name = plot_optimisation(
             df,
