@@ -164,6 +164,36 @@ def test_sobol_indices_of_a_known_metric_and_refusal_of_holes(tmp_path):
         sobol_indices(design, means, ["y"])
 
 
+def test_the_sobol_design_is_nested_and_its_prefix_gives_the_smaller_designs_indices(
+    tmp_path,
+):
+    """The first n·(k + 2) points of the N-sample design are the n-sample design, bit
+    for bit (scrambled Sobol' sequence, same seed), so ``base_samples=n`` on the N-run
+    is the n-design's analysis: how the indices move from N/2 to N says whether N was
+    enough (docs/gait.md §2)."""
+    _, x256 = sample(SOBOL)
+    _, x64 = sample({**SOBOL, "samples": 64})
+    assert np.array_equal(x256[: 64 * 4], x64)
+
+    def curve(a: float, b: float) -> float:  # with an interaction, so ST ≠ S1
+        return 3.0 * a + 0.2 * a * b
+
+    design, summary = _synthetic_sweep(tmp_path / "n256", SOBOL, curve, seeds=(0,))
+    small, small_summary = _synthetic_sweep(
+        tmp_path / "n64", {**SOBOL, "samples": 64}, curve, seeds=(0,)
+    )
+    full = point_means(design, summary, ["y"])
+    prefix = sobol_indices(design, full, ["y"], base_samples=64)
+    alone = sobol_indices(small, point_means(small, small_summary, ["y"]), ["y"])
+    cols = ["S1", "S1_conf", "ST", "ST_conf"]
+    assert np.array_equal(prefix[cols].to_numpy(), alone[cols].to_numpy())
+    assert (prefix["base_samples"] == 64).all()
+    assert (sobol_indices(design, full, ["y"])["base_samples"] == 256).all()
+    for bad in (3, 512, 1):
+        with pytest.raises(ValueError, match="a power of two in"):
+            sobol_indices(design, full, ["y"], base_samples=bad)
+
+
 def test_a_design_runs_through_the_cli_and_resumes(tmp_path):
     sweep = tmp_path / "design"
     args = (

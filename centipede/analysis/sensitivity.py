@@ -160,14 +160,26 @@ def morris_indices(design: Design, means: pd.DataFrame, metrics: list[str]) -> p
     return pd.DataFrame(out)
 
 
-def sobol_indices(design: Design, means: pd.DataFrame, metrics: list[str]) -> pd.DataFrame:
-    """Sobol' S1 and ST with their 95 % interval half-widths per (metric, parameter)."""
+def sobol_indices(
+    design: Design, means: pd.DataFrame, metrics: list[str], base_samples: int | None = None
+) -> pd.DataFrame:
+    """Sobol' S1 and ST with their 95 % interval half-widths per (metric, parameter).
+
+    ``base_samples``: the indices of the design's first n base samples only (its first
+    n·(k + 2) points), a power of two ≤ the design's: the scrambled Sobol' sequence is
+    nested, so these are the indices the design of n samples would give — the check of
+    whether the design's N was enough (`centipede.design.sample`)."""
     from SALib.analyze import sobol
 
     seed = int(design.settings.get("seed", 0))
+    n_full = int(design.settings["samples"])
+    n = n_full if base_samples is None else int(base_samples)
+    if n < 2 or n & (n - 1) or n > n_full:
+        raise ValueError(f"base_samples = {n}: a power of two in [2, {n_full}]")
+    rows = n * (len(design.names) + 2)
     out = []
     for m in metrics:
-        y = means[m].to_numpy(dtype=float)
+        y = means[m].to_numpy(dtype=float)[:rows]
         if not np.isfinite(y).all():
             raise ValueError(
                 f"{m}: {int((~np.isfinite(y)).sum())} of {y.size} points have no value; "
@@ -182,7 +194,9 @@ def sobol_indices(design: Design, means: pd.DataFrame, metrics: list[str]) -> pd
             print_to_console=False,
             seed=seed,
         )
-        out += _per_parameter(m, design.names, res, ("S1", "S1_conf", "ST", "ST_conf"))
+        out += _per_parameter(
+            m, design.names, res, ("S1", "S1_conf", "ST", "ST_conf"), base_samples=n
+        )
     return pd.DataFrame(out)
 
 

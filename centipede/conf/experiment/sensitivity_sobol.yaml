@@ -2,7 +2,7 @@
 # What sets the gait, quantified: Sobol' indices (Saltelli design, SALib) of the four
 # constants the Morris screening ranked highest for the wave number W and the foothold
 # spacing d, on flat ground, MuJoCo.
-#   centipede-run -m +experiment=sensitivity_sobol hydra.launcher.n_jobs=2   (192 runs)
+#   centipede-run -m +experiment=sensitivity_sobol hydra.launcher.n_jobs=2   (96 runs)
 #   centipede-sensitivity results/multirun/sensitivity_sobol                 (again, by hand)
 # docs/gait.md §2 has the result; the ranges are the Morris design's (their reasons are
 # in sensitivity_morris.yaml), so the two studies describe the same region.
@@ -23,10 +23,11 @@ hydra:
     design:
       method: sobol
       seed: 0
-      # Saltelli design without second-order terms: N (k + 2) = 32 × 6 = 192 points.
-      # N = 32 is the smallest power of two that puts the run count in the ≈ 100–200
-      # the study can afford on two cores (N = 16: 96 points, intervals ≈ √2 wider).
-      samples: 32
+      # Saltelli design without second-order terms: N (k + 2) = 16 × 6 = 96 points,
+      # the ≈ 100 runs two shared cores give in ≈ 50 min. The scrambled Sobol' sequence
+      # is nested (its first N/2 base samples are the N/2 design, tests/test_design.py),
+      # so the indices at N = 8 (the first 48 jobs) show whether N = 16 was enough.
+      samples: 16
       # The four: β and the leg-base mass are in both the W and the d top four of the
       # Morris screening (docs/gait.md §2), V_stance is W's first and x_wait d's first.
       # V_swing (d's second) ties x_wait within their intervals and is left at its
