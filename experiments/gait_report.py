@@ -8,6 +8,11 @@ from the grids' files.
     centipede-run -m +experiment=body_stiffness_study
     centipede-run -m +experiment=slope_study engine=mujoco
     centipede-run -m +experiment=friction_study engine=mujoco
+    centipede-run -m +experiment=sensitivity_sobol            # the top four, quantified
+    centipede-run -m +experiment=n_legs_study                 # body-length scaling
+    centipede-run -m +experiment=animal_search                # the animal search, then
+    centipede-run -m engine=mujoco sim.duration=10 <its best_params> 'seed=range(0,10)' \
+        hydra.sweep.dir=results/multirun/animal_best          # its best point over seeds
     python -m experiments.gait_report [--results results/multirun] [--out docs]
 
 writes ``docs/figures/gait_*.png`` and ``docs/gait_tables.md`` (every number quoted in
@@ -19,7 +24,8 @@ seeds with a 95 % percentile-bootstrap interval (seeded by the condition's index
 rate (crossing, a valid run) its Wilson 95 % interval; a condition against the
 study's reference, Fisher's exact test for rates and the two-sided Mann–Whitney U test
 for metrics (no normality assumed over 10 seeds; exact without ties); a trend over an
-ordered factor, Spearman's ρ over every run with its p-value.
+ordered factor, Spearman's ρ over every run with its p-value; a scaling, the exponent
+of a power law fitted on log–log over every run, with its bootstrap interval.
 """
 
 from __future__ import annotations
@@ -37,7 +43,12 @@ import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from scipy import stats  # noqa: E402
 
-from centipede.analysis.statistics import bootstrap_interval, fisher_exact, wilson  # noqa: E402
+from centipede.analysis.statistics import (  # noqa: E402
+    bootstrap_interval,
+    fisher_exact,
+    power_law_exponent,
+    wilson,
+)
 
 #: Metrics and their display (label, factor to the shown unit).
 SHOWN = {
@@ -51,6 +62,8 @@ SHOWN = {
     "support_legs_min": ("fewest legs in support", 1.0),
     "touchdowns_on_front_foothold": ("touchdowns on the front foothold", 1.0),
     "order_parameter_mean": ("order parameter", 1.0),
+    "wave_spacing_ratio": ("W·d/L", 1.0),
+    "animal_distance": ("distance to the animal", 1.0),
     "time_to_cross": ("time to cross (s)", 1.0),
     "support_legs_min_crossing": ("fewest legs in support while crossing", 1.0),
 }
@@ -125,6 +138,21 @@ STUDIES = (
         ("speed", "wave_number_lags", "duty_factor", "support_legs_min"),
         ("ok", "physically_valid", "body_touched_ground"),
         "Slope (rad, + uphill)",
+    ),
+    Study(
+        "n_legs_study",
+        "robot.n_legs",
+        20,
+        (
+            "wave_number_lags",
+            "foothold_spacing_mean",
+            "wave_spacing_ratio",
+            "speed_body_lengths_per_cycle",
+            "duty_factor",
+            "order_parameter_mean",
+        ),
+        ("ok", "converged", "physically_valid"),
+        "Number of legs N on flat ground",
     ),
     Study(
         "friction_study",
@@ -300,6 +328,177 @@ def sensitivity_section(results: Path, figures: Path) -> str:
     return "\n".join(lines)
 
 
+def sobol_section(results: Path, figures: Path) -> str:
+    """S1 and ST with their 95 % intervals, ST − S1 (the share of variance a parameter
+    owes to its interactions), and the same indices from the design's first half (its
+    first N/2 base samples: the nested sequence's smaller design) to judge N."""
+    from centipede.analysis.sensitivity import sensitivity, sobol_indices
+    from centipede.report.sensitivity import plot_indices
+
+    sweep = results / "sensitivity_sobol"
+    if not (sweep / "summary.parquet").exists():
+        print(f"skipped sensitivity_sobol: no {sweep / 'summary.parquet'}")
+        return ""
+    design, means, indices, skipped = sensitivity(sweep)
+    plot_indices(indices, design.method, figures / "gait_sobol.png")
+    half = int(design.settings["samples"]) // 2
+    earlier = pd.concat(
+        [sobol_indices(design, means, [m], base_samples=half) for m in indices["metric"].unique()]
+    ).set_index(["metric", "parameter"])
+    n = int(design.settings["samples"])
+    lines = [
+        "## sensitivity_sobol",
+        "",
+        "![Sobol' indices](figures/gait_sobol.png)",
+        "",
+        f"{len(design.points)} points (N = {n} base samples × {len(design.names) + 2}), "
+        f"{int(means['jobs'].sum())} with a run that ended ok; metrics left out: "
+        f"{'; '.join(skipped.values()) or 'none'}. ± is SALib's 95 % bootstrap "
+        f"half-width; the last column is the same design's first {half} base samples.",
+        "",
+        f"| metric | parameter | S1 [± 95 %] | ST [± 95 %] | ST − S1 | S1, ST at N = {half} |",
+        "|---|---|---|---|---|---|",
+    ]
+    for m, g in indices.groupby("metric", sort=False):
+        for r in g.sort_values("ST", ascending=False).itertuples():
+            e = earlier.loc[(m, r.parameter)]
+            lines.append(
+                f"| {m} | {r.parameter} | {r.S1:.2f} ± {r.S1_conf:.2f} | "
+                f"{r.ST:.2f} ± {r.ST_conf:.2f} | {r.ST - r.S1:+.2f} | "
+                f"{e['S1']:.2f}, {e['ST']:.2f} |"
+            )
+    sums = indices.groupby("metric", sort=False)["S1"].sum()
+    lines += ["", "Σ S1 per metric (1 for an additive model; the rest is interaction):", ""]
+    lines += [f"- {m}: {v:.2f}" for m, v in sums.items()]
+    return "\n".join(lines)
+
+
+def scaling_lines(df: pd.DataFrame) -> list[str]:
+    """The power laws of the wave number and the spacing against the leg span L over
+    every ok run: the invariant W·d/L ≈ 1 at a fixed d predicts W ∝ L (α = 1), d ∝ L⁰."""
+    ok = df[df["status"] == "ok"]
+    span = pd.to_numeric(ok["leg_span"], errors="coerce").to_numpy(dtype=float)
+    lines = ["", "Power laws against the leg span L = (N − 1) × 4 mm over every ok run:", ""]
+    for i, m in enumerate(("wave_number_lags", "foothold_spacing_mean", "stride_length")):
+        if m not in ok:
+            continue
+        y = pd.to_numeric(ok[m], errors="coerce").to_numpy(dtype=float)
+        a, lo, hi = power_law_exponent(span, y, seed=i)
+        lines.append(f"- {m} ∝ L^α: α = {a:.3f} [{lo:.3f}, {hi:.3f}] (95 % bootstrap)")
+    return lines
+
+
+def animal_section(results: Path, figures: Path) -> str:
+    """The animal search's trials (every one's distance recomputed from its summary
+    row by the objective's own function), its best point re-run over seeds against the
+    default robot at the same duration (n_legs_study's N = 20), and the figure."""
+    from centipede.analysis.animal import TARGET_BLC, TARGET_WAVES, admissible, animal_distance
+
+    path = results / "animal_search" / "summary.parquet"
+    if not path.exists():
+        print(f"skipped animal_search: no {path}")
+        return ""
+    trials = pd.read_parquet(path)
+    rows = trials.to_dict("records")
+    trials = trials.assign(
+        animal_distance=[animal_distance(r) for r in rows],
+        admissible=[admissible(r) for r in rows],
+    )
+    params = [c for c in trials.columns if c.startswith(("controller.", "robot."))]
+    best = trials.sort_values("animal_distance").head(5)
+    lines = [
+        "## animal_search",
+        "",
+        "![animal search](figures/gait_animal_search.png)",
+        "",
+        f"{len(trials)} trials, {int(trials['admissible'].sum())} admissible (ok, physically "
+        f"valid, retrograde, converged); target W = {TARGET_WAVES:g}, "
+        f"{TARGET_BLC:g} BL / cycle. The five closest:",
+        "",
+        "| trial | distance | W | BL / cycle | d (mm) | R | admissible | "
+        + " | ".join(p.split(".", 1)[1] for p in params)
+        + " |",
+        "|" + "---|" * (7 + len(params)),
+    ]
+    for r in best.to_dict("records"):
+        lines.append(
+            f"| {r['job']} | {_fmt(r['animal_distance'])} | {_fmt(r['wave_number_lags'])} | "
+            f"{_fmt(r['speed_body_lengths_per_cycle'])} | "
+            f"{_fmt(r['foothold_spacing_mean'] * 1e3)} | {_fmt(r['order_parameter_mean'])} | "
+            f"{r['admissible']} | " + " | ".join(_fmt(r[p], 3) for p in params) + " |"
+        )
+    seeds_path = results / "animal_best" / "summary.parquet"
+    default_path = results / "n_legs_study" / "summary.parquet"
+    reruns = pd.DataFrame()
+    if seeds_path.exists() and default_path.exists():
+        reruns = pd.read_parquet(seeds_path).assign(condition="best")
+        default = pd.read_parquet(default_path)
+        default = default[default["robot.n_legs"] == 20].assign(condition="default")
+        both = pd.concat([default, reruns], ignore_index=True)
+        both["animal_distance"] = [animal_distance(r) for r in both.to_dict("records")]
+        study = Study(
+            "animal_best",
+            "condition",
+            "default",
+            (
+                "animal_distance",
+                "wave_number_lags",
+                "speed_body_lengths_per_cycle",
+                "foothold_spacing_mean",
+                "stride_length",
+                "step_period",
+                "duty_factor",
+                "speed",
+                "order_parameter_mean",
+            ),
+            ("ok", "converged", "physically_valid"),
+            "The search's best point over seeds against the default robot",
+        )
+        lines += [
+            "",
+            "The best point over seeds (`animal_best`), against the default robot at the "
+            "same 10 s (n_legs_study, N = 20):",
+            "",
+            markdown_table(condition_table(both, study), study),
+        ]
+    plot_animal_search(trials, reruns, figures / "gait_animal_search.png")
+    return "\n".join(lines)
+
+
+def plot_animal_search(trials: pd.DataFrame, reruns: pd.DataFrame, path: Path) -> None:
+    """W against BL / cycle of every trial (admissible or not), the best point's seeds
+    and the animal; and the best distance so far against the trial."""
+    from centipede.analysis.animal import TARGET_BLC, TARGET_WAVES
+
+    fig = Figure(figsize=(11, 4.2))
+    ax, hist = fig.subplots(1, 2)
+    for flag, style, label in ((True, "o", "admissible"), (False, "x", "not admissible")):
+        g = trials[trials["admissible"] == flag]
+        ax.plot(g["speed_body_lengths_per_cycle"], g["wave_number_lags"], style, label=label)
+    if len(reruns):
+        ax.plot(
+            reruns["speed_body_lengths_per_cycle"],
+            reruns["wave_number_lags"],
+            "s",
+            mfc="none",
+            color="#c44",
+            label="best point, seeds",
+        )
+    ax.plot([TARGET_BLC], [TARGET_WAVES], "*", ms=16, color="#222", label="S. polymorpha")
+    ax.set_xlabel("speed (body lengths / cycle)")
+    ax.set_ylabel("wave number W")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    order = trials.sort_values("job")
+    hist.plot(order["job"], order["animal_distance"], ".", color="#888")
+    hist.plot(order["job"], order["animal_distance"].cummin(), "-", color="#222")
+    hist.set_xlabel("trial")
+    hist.set_ylabel("distance to the animal (best so far)")
+    hist.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", type=Path, default=Path("results/multirun"))
@@ -316,6 +515,7 @@ def main(argv: list[str] | None = None) -> int:
         "(metrics) or Fisher's exact test (rates) against the study's reference level.",
         "",
         sensitivity_section(args.results, figures),
+        sobol_section(args.results, figures),
     ]
     for study in STUDIES:
         path = args.results / study.name / "summary.parquet"
@@ -346,12 +546,15 @@ def main(argv: list[str] | None = None) -> int:
             for m in study.metrics:
                 rho, p, n = trend(df, study.factor, m)
                 parts.append(f"- {m}: ρ = {rho:.3f}, p = {p:.2g}, n = {n}")
+            if study.name == "n_legs_study":
+                parts += scaling_lines(df)
             if study.name == "speed_study" and "converged" in df:
                 ordered = df[df["converged"].astype("boolean").fillna(False).astype(bool)]
                 parts += ["", "The same over the runs whose gait converged (ordered):", ""]
                 for m in study.metrics:
                     rho, p, n = trend(ordered, study.factor, m)
                     parts.append(f"- {m}: ρ = {rho:.3f}, p = {p:.2g}, n = {n}")
+    parts += ["", animal_section(args.results, figures)]
     out = args.out / "gait_tables.md"
     out.write_text("\n".join(parts) + "\n")
     print(out)

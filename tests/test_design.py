@@ -162,6 +162,9 @@ def test_sobol_indices_of_a_known_metric_and_refusal_of_holes(tmp_path):
     means.loc[7, "y"] = np.nan
     with pytest.raises(ValueError, match="1 of 1024 points have no value"):
         sobol_indices(design, means, ["y"])
+    means["y"] = 1.0  # e.g. valid_fraction when every run ended ok
+    with pytest.raises(ValueError, match="1 at every point, no variance to apportion"):
+        sobol_indices(design, means, ["y"])
 
 
 def test_the_sobol_design_is_nested_and_its_prefix_gives_the_smaller_designs_indices(

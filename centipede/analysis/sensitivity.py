@@ -185,6 +185,8 @@ def sobol_indices(
                 f"{m}: {int((~np.isfinite(y)).sum())} of {y.size} points have no value; "
                 f"Sobol' indices need every point (resume the sweep, or drop the metric)"
             )
+        if np.ptp(y) == 0.0:
+            raise ValueError(f"{m}: {y[0]:g} at every point, no variance to apportion")
         res = sobol.analyze(
             design.problem,
             y,

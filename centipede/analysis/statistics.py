@@ -8,6 +8,9 @@
   caller): no assumption of normality for metrics bounded or skewed across seeds
   (convergence times near 0, fractions near 1). Percentile rather than BCa: BCa needs
   its jackknife to vary, and with a few seeds of equal values it does not;
+- `power_law_exponent`: the exponent α of y ∝ x^α (least squares on log–log) over
+  runs, with its 95 % percentile-bootstrap interval resampling the runs (x, y paired):
+  α = 1 is proportion (the wave number against the body length);
 - `fisher_exact`: the two-sided Fisher exact test of two success rates (an ablation
   against the full controller), exact at any number of seeds (`scipy.stats`, already a
   dependency of the project for the Student-t interval).
@@ -83,3 +86,32 @@ def fisher_exact(k1: int, n1: int, k2: int, n2: int) -> float:
         return math.nan
     table = [[k1, n1 - k1], [k2, n2 - k2]]
     return float(stats.fisher_exact(table, alternative="two-sided").pvalue)
+
+
+def power_law_exponent(x: np.ndarray, y: np.ndarray, seed: int) -> tuple[float, float, float]:
+    """α of y ∝ x^α fitted on (log x, log y) over the pairs with both finite and > 0,
+    and its 95 % percentile-bootstrap interval (pairs resampled, ``seed``); NaNs below
+    three pairs or when x takes a single value."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    keep = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0)
+    lx, ly = np.log(x[keep]), np.log(y[keep])
+    if lx.size < 3 or np.all(lx == lx[0]):
+        return math.nan, math.nan, math.nan
+
+    def slope(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
+        am = a - a.mean(axis=axis, keepdims=True)
+        bm = b - b.mean(axis=axis, keepdims=True)
+        return (am * bm).sum(axis=axis) / (am * am).sum(axis=axis)
+
+    alpha = float(slope(lx, ly))
+    result = stats.bootstrap(
+        (lx, ly),
+        slope,
+        paired=True,
+        vectorized=True,
+        n_resamples=BOOTSTRAP_RESAMPLES,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
+    ci = result.confidence_interval
+    return alpha, float(ci.low), float(ci.high)

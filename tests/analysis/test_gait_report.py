@@ -9,8 +9,18 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from experiments.gait_report import Study, condition_table, markdown_table, trend
+from centipede.design import sample, write_design
+from experiments.gait_report import (
+    Study,
+    animal_section,
+    condition_table,
+    markdown_table,
+    scaling_lines,
+    sobol_section,
+    trend,
+)
 
+PARAMS = {"controller.v_stance": [1.0, 2.0], "robot.leg_stiffness": [5.0, 10.0]}
 STUDY = Study("s", "robot.body_stiffness", 1.0e-3, ("speed",), ("crossing_success",), "t")
 
 
@@ -63,3 +73,111 @@ def test_trend_is_spearman_over_ok_runs():
     df = _grid()
     rho, p, n = trend(df, "robot.body_stiffness", "speed")
     assert n == 20 and rho < -0.8 and p < 1e-4
+
+
+def test_scaling_lines_fit_the_power_laws_of_a_proportional_gait():
+    """A gait that follows the contact point at a fixed spacing (d = 18 mm at every N)
+    has W = L/d exactly: the fit gives α = 1 for W and 0 for d, intervals of zero width."""
+    rows = []
+    for n in (10, 15, 20, 30, 41):
+        for seed in range(3):
+            span = (n - 1) * 4e-3
+            rows.append(
+                {
+                    "robot.n_legs": n,
+                    "seed": seed,
+                    "status": "ok",
+                    "leg_span": span,
+                    "wave_number_lags": span / 18e-3,
+                    "foothold_spacing_mean": 18e-3,
+                    "stride_length": 16e-3,
+                }
+            )
+    fits = {
+        line.split()[1]: [
+            float(v)
+            for v in line.split("α = ")[1]
+            .split(" (")[0]
+            .replace("[", "")
+            .replace("]", "")
+            .replace(",", "")
+            .split()
+        ]
+        for line in scaling_lines(pd.DataFrame(rows))
+        if line.startswith("- ")
+    }
+    assert fits["wave_number_lags"] == pytest.approx([1.0, 1.0, 1.0], abs=1e-9)
+    assert fits["foothold_spacing_mean"] == pytest.approx([0.0, 0.0, 0.0], abs=1e-9)
+
+
+def test_sobol_section_reports_the_indices_and_the_half_designs(tmp_path):
+    """y = 3·V_stance (leg stiffness inert) over a 2⁶-sample design: S1 = ST = 1 for
+    V_stance, 0 for the other, ST − S1 = 0, at N and at N/2; the figure is written."""
+    sobol = {"method": "sobol", "seed": 3, "samples": 64, "parameters": PARAMS}
+    sweep = tmp_path / "sensitivity_sobol"
+    problem, x = sample(sobol)
+    write_design(sweep, sobol, problem, x)
+    summary = pd.DataFrame(
+        {
+            "job": np.arange(len(x)),
+            "controller.v_stance": x[:, 0],
+            "robot.leg_stiffness": x[:, 1],
+            "status": "ok",
+            "wave_number_lags": 3.0 * x[:, 0],
+        }
+    )
+    summary.to_parquet(sweep / "summary.parquet")
+    figures = tmp_path / "figures"
+    figures.mkdir()
+    text = sobol_section(tmp_path, figures)
+    rows = {
+        line.split(" | ")[1]: line.split(" | ")[2:]
+        for line in text.splitlines()
+        if line.startswith("| wave_number_lags |")
+    }
+    s1, st, interaction, half = rows["controller.v_stance"]
+    assert s1.startswith("1.00 ±") and st.startswith("1.00 ±") and half == "1.00, 1.00 |"
+    assert float(interaction) == 0.0
+    assert rows["robot.leg_stiffness"][:2] == ["0.00 ± 0.00", "0.00 ± 0.00"]
+    assert "S1, ST at N = 32" in text
+    # every run ended ok: valid_fraction has no variance, left out and said so
+    assert "left out: valid_fraction: 1 at every point" in text
+    assert (figures / "gait_sobol.png").exists()
+
+
+def _summary(job, w, blc, **over):
+    row = {
+        "job": job,
+        "status": "ok",
+        "physically_valid": True,
+        "wave_direction": "retrograde",
+        "converged": True,
+        "wave_number_lags": w,
+        "speed_body_lengths_per_cycle": blc,
+        "foothold_spacing_mean": 0.018,
+        "order_parameter_mean": 0.9,
+        "controller.beta": 1.5e-3,
+    }
+    return {**row, **over}
+
+
+def test_animal_section_ranks_trials_by_the_objective_admissible_first(tmp_path):
+    """An invalid trial exactly at the target ranks after every admissible one; the
+    closest admissible trial (W 3, BLC 0.41: D = 0.5) heads the table."""
+    trials = pd.DataFrame(
+        [
+            _summary(0, 4.0, 0.2),
+            _summary(1, 2.0, 0.41, physically_valid=False),
+            _summary(2, 3.0, 0.41),
+        ]
+    )
+    (tmp_path / "animal_search").mkdir()
+    trials.to_parquet(tmp_path / "animal_search" / "summary.parquet")
+    figures = tmp_path / "figures"
+    figures.mkdir()
+    text = animal_section(tmp_path, figures)
+    table = [line for line in text.splitlines() if line.startswith("| ") and "trial" not in line]
+    assert [line.split(" | ")[0] for line in table] == ["| 2", "| 0", "| 1"]
+    assert "3 trials, 2 admissible" in text
+    assert table[0].split(" | ")[1] == "0.5"
+    assert (figures / "gait_animal_search.png").exists()

@@ -5,7 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from centipede.analysis.statistics import bootstrap_interval, fisher_exact, wilson
+from centipede.analysis.statistics import (
+    bootstrap_interval,
+    fisher_exact,
+    power_law_exponent,
+    wilson,
+)
 
 
 def test_fisher_exact_matches_the_hypergeometric_closed_form():
@@ -53,3 +58,30 @@ def test_wilson_bounds_of_all_and_none_are_exact(n):
     for k in range(n + 1):
         low, high = wilson(k, n)
         assert low <= k / n <= high
+
+
+def test_power_law_exponent_of_known_laws():
+    """An exact law y = 0.2·x^1.5 gives α = 1.5 to rounding and an interval of width
+    ≈ 0 (every resample is on the line). With 3 % log-normal scatter over the n_legs
+    study's layout (5 levels × 10 runs, x over a factor 4.4) the estimate is within
+    3 standard errors of the true 1 and the bootstrap interval is the normal one,
+    α ± 1.96·se, within 15 % of its width (se of the OLS slope 0.0071 here, the
+    estimate 2.4 se off; the bootstrap's own error at 9999 resamples and 50 pairs is a
+    few %). A constant y
+    gives α = 0; fewer than three pairs or a single x, NaN."""
+    x = np.repeat([9.0, 14.0, 19.0, 29.0, 40.0], 10)
+    a, lo, hi = power_law_exponent(x, 0.2 * x**1.5, seed=0)
+    assert a == pytest.approx(1.5, abs=1e-12) and hi - lo < 1e-9
+    y = 0.25 * x * np.exp(np.random.default_rng(0).normal(0.0, 0.03, x.size))
+    a, lo, hi = power_law_exponent(y=y, x=x, seed=0)
+    lx, ly = np.log(x), np.log(y)
+    resid = ly - np.polyval(np.polyfit(lx, ly, 1), lx)
+    se = np.sqrt((resid**2).sum() / (x.size - 2) / ((lx - lx.mean()) ** 2).sum())
+    assert abs(a - 1.0) < 3 * se
+    assert hi - lo == pytest.approx(2 * 1.959964 * se, rel=0.15)
+    assert lo < a < hi
+    assert power_law_exponent(x, y, seed=0) == (a, lo, hi)  # seeded
+    a, lo, hi = power_law_exponent(x, np.full(x.size, 3.0), seed=0)
+    assert a == 0.0
+    assert all(math.isnan(v) for v in power_law_exponent(x[:2], y[:2], seed=0))
+    assert all(math.isnan(v) for v in power_law_exponent(np.full(5, 2.0), y[:5], seed=0))
