@@ -197,6 +197,21 @@ def test_the_sobol_design_is_nested_and_its_prefix_gives_the_smaller_designs_ind
             sobol_indices(design, full, ["y"], base_samples=bad)
 
 
+def test_the_sobol_page_shows_s1_st_their_intervals_and_the_interactions(tmp_path):
+    """y = a·b over the ranges has an interaction: ST > S1 for both parameters; the page
+    and its CSV carry S1, ST, their 95 % half-widths and ST − S1."""
+    from centipede.report.sensitivity import write_sensitivity_report
+
+    design, summary = _synthetic_sweep(tmp_path, {**SOBOL, "samples": 64}, lambda a, b: a * b)
+    summary.rename(columns={"y": "wave_number_lags"}).to_parquet(tmp_path / "summary.parquet")
+    page = write_sensitivity_report(tmp_path, ["wave_number_lags"]).read_text()
+    for column in ("S1", "S1_conf", "ST", "ST_conf", "ST − S1"):
+        assert f"<th>{column}</th>" in page
+    assert "Sobol indices (SALib) of 2 parameters" in page
+    ix = pd.read_csv(tmp_path / "sensitivity" / "indices.csv")
+    assert (ix["ST"] > ix["S1"]).all() and (ix["S1_conf"] > 0).all()
+
+
 def test_a_design_runs_through_the_cli_and_resumes(tmp_path):
     sweep = tmp_path / "design"
     args = (

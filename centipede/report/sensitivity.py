@@ -84,16 +84,20 @@ def plot_indices(indices: pd.DataFrame, method: str, path: Path) -> Path:
 
 
 def _rows(indices: pd.DataFrame, method: str) -> tuple[list[str], list[list[str]]]:
+    """The indices table; Sobol' adds ST − S1, the share of the variance a parameter
+    owes to its interactions with the others."""
+    if method == "sobol":
+        indices = indices.assign(**{"ST − S1": indices["ST"] - indices["S1"]})
     keys = (
         ["mu_star", "mu_star_conf", "mu", "sigma"]
         if method == "morris"
-        else ["S1", "S1_conf", "ST", "ST_conf"]
+        else ["S1", "S1_conf", "ST", "ST_conf", "ST − S1"]
     )
     header = ["metric", "unit", "parameter", *keys]
     rows = [
-        [text_cell(r.metric), text_cell(_unit(r.metric)), text_cell(r.parameter)]
-        + [value_cell(getattr(r, k)) for k in keys]
-        for r in indices.itertuples(index=False)
+        [text_cell(r["metric"]), text_cell(_unit(r["metric"])), text_cell(r["parameter"])]
+        + [value_cell(r[k]) for k in keys]
+        for r in indices.to_dict("records")
     ]
     return header, rows
 
@@ -165,5 +169,5 @@ def _caption(design: Design) -> str:
     return (
         "Sobol' first-order (S1) and total (ST) indices with 95 % bootstrap intervals: "
         "the share of the metric's variance over the ranges due to each parameter alone, "
-        "and with all its interactions."
+        "and with all its interactions (ST − S1 in the table: the interactions' share)."
     )
