@@ -450,6 +450,8 @@ def animal_section(results: Path, figures: Path) -> str:
                 "duty_factor",
                 "speed",
                 "order_parameter_mean",
+                "wave_spacing_ratio",
+                "touchdowns_on_front_foothold",
             ),
             ("ok", "converged", "physically_valid"),
             "The search's best point over seeds against the default robot",

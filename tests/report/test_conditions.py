@@ -110,6 +110,36 @@ def test_an_optuna_sweep_gets_its_history_not_one_category_per_trial(tmp_path):
     assert "Optimisation of speed" in html.read_text()
 
 
+def test_an_optuna_sweep_on_a_composite_objective_plots_it_from_the_summaries(tmp_path):
+    """objective=animal_distance is no summary column: the report recomputes it from
+    each trial's summary with the objective's own function and plots its history."""
+    sweep = tmp_path / "optuna"
+    sweep.mkdir()
+    (sweep / "multirun.yaml").write_text(
+        "objective: animal_distance\nhydra:\n  overrides:\n    task: []\n  sweeper:\n"
+        "    _target_: hydra_plugins.hydra_optuna_sweeper.optuna_sweeper.OptunaSweeper\n"
+        "    direction: minimize\n"
+    )
+    for num, w in enumerate((4.0, 3.0, 2.5)):
+        d = sweep / f"{num}_trial"
+        (d / ".hydra").mkdir(parents=True)
+        (d / ".hydra" / "overrides.yaml").write_text(f"- controller.beta={1e-3 + num * 1e-4!r}\n")
+        summary = {
+            "status": "ok",
+            "reason": None,
+            "complete": True,
+            "physically_valid": True,
+            "wave_direction": "retrograde",
+            "converged": True,
+            "wave_number_lags": w,
+            "speed_body_lengths_per_cycle": 0.41,
+        }
+        (d / "summary.json").write_text(json.dumps(summary))
+    html = write_report(sweep)
+    assert "optimisation.png" in read_report(html).links
+    assert "Optimisation of animal_distance" in html.read_text()
+
+
 def test_seed_statistics_rates_fisher_and_bootstrap(tmp_path):
     """The gap-like sweep: reflex crosses 3/3 at each width, baseline 0/3. Against the
     reference (controller=reflex at the first width) Fisher's p is 2 / C(6, 3) = 0.1
