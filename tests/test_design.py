@@ -167,6 +167,19 @@ def test_sobol_indices_of_a_known_metric_and_refusal_of_holes(tmp_path):
         sobol_indices(design, means, ["y"])
 
 
+def test_sobol_intervals_are_the_same_on_every_call_even_for_design_seed_0(tmp_path):
+    """SALib seeds the Sobol' bootstrap only for a truthy seed: design seed 0 (the
+    experiments') must still give bit-identical intervals call after call."""
+    design, summary = _synthetic_sweep(
+        tmp_path, {**SOBOL, "seed": 0, "samples": 64}, lambda a, b: a * b, seeds=(0,)
+    )
+    means = point_means(design, summary, ["y"])
+    np.random.seed(1)  # the global state SALib would otherwise draw from
+    first = sobol_indices(design, means, ["y"])
+    np.random.seed(2)
+    assert first.equals(sobol_indices(design, means, ["y"]))
+
+
 def test_the_sobol_design_is_nested_and_its_prefix_gives_the_smaller_designs_indices(
     tmp_path,
 ):

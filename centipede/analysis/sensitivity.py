@@ -194,7 +194,10 @@ def sobol_indices(
             conf_level=0.95,
             num_resamples=1000,
             print_to_console=False,
-            seed=seed,
+            # SALib's Sobol' analysis seeds its bootstrap only `if seed:` — a design
+            # seed of 0 would draw from numpy's global state and the intervals would
+            # change from call to call; seed + 1 is never 0
+            seed=seed + 1,
         )
         out += _per_parameter(
             m, design.names, res, ("S1", "S1_conf", "ST", "ST_conf"), base_samples=n
