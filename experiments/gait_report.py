@@ -300,16 +300,26 @@ def markdown_table(table: pd.DataFrame, study: Study) -> str:
     return "\n".join(lines)
 
 
-def sensitivity_section(results: Path, figures: Path) -> str:
+def _design_sweep(results: Path, name: str, figure: Path) -> tuple | None:
+    """The indices of the design sweep ``results/name`` (`sensitivity`'s four), their
+    figure written to ``figure``; None, saying so, when the sweep has no summary."""
     from centipede.analysis.sensitivity import sensitivity
     from centipede.report.sensitivity import plot_indices
 
-    sweep = results / "sensitivity_morris"
+    sweep = results / name
     if not (sweep / "summary.parquet").exists():
-        print(f"skipped sensitivity_morris: no {sweep / 'summary.parquet'}")
-        return ""
+        print(f"skipped {name}: no {sweep / 'summary.parquet'}")
+        return None
     design, means, indices, skipped = sensitivity(sweep)
-    plot_indices(indices, design.method, figures / "gait_sensitivity.png")
+    plot_indices(indices, design.method, figure)
+    return design, means, indices, skipped
+
+
+def sensitivity_section(results: Path, figures: Path) -> str:
+    found = _design_sweep(results, "sensitivity_morris", figures / "gait_sensitivity.png")
+    if found is None:
+        return ""
+    design, means, indices, skipped = found
     lines = [
         "## sensitivity_morris",
         "",
@@ -332,15 +342,12 @@ def sobol_section(results: Path, figures: Path) -> str:
     """S1 and ST with their 95 % intervals, ST − S1 (the share of variance a parameter
     owes to its interactions), and the same indices from the design's first half (its
     first N/2 base samples: the nested sequence's smaller design) to judge N."""
-    from centipede.analysis.sensitivity import sensitivity, sobol_indices
-    from centipede.report.sensitivity import plot_indices
+    from centipede.analysis.sensitivity import sobol_indices
 
-    sweep = results / "sensitivity_sobol"
-    if not (sweep / "summary.parquet").exists():
-        print(f"skipped sensitivity_sobol: no {sweep / 'summary.parquet'}")
+    found = _design_sweep(results, "sensitivity_sobol", figures / "gait_sobol.png")
+    if found is None:
         return ""
-    design, means, indices, skipped = sensitivity(sweep)
-    plot_indices(indices, design.method, figures / "gait_sobol.png")
+    design, means, indices, skipped = found
     half = int(design.settings["samples"]) // 2
     earlier = pd.concat(
         [sobol_indices(design, means, [m], base_samples=half) for m in indices["metric"].unique()]

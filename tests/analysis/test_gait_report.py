@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
+from analysis.test_animal import gait
 from centipede.design import sample, write_design
 from experiments.gait_report import (
     Study,
@@ -146,19 +147,9 @@ def test_sobol_section_reports_the_indices_and_the_half_designs(tmp_path):
 
 
 def _summary(job, w, blc, **over):
-    row = {
-        "job": job,
-        "status": "ok",
-        "physically_valid": True,
-        "wave_direction": "retrograde",
-        "converged": True,
-        "wave_number_lags": w,
-        "speed_body_lengths_per_cycle": blc,
-        "foothold_spacing_mean": 0.018,
-        "order_parameter_mean": 0.9,
-        "controller.beta": 1.5e-3,
-    }
-    return {**row, **over}
+    """A trial's summary row: test_animal's admissible gait, its job and a parameter."""
+    row = {"job": job, "foothold_spacing_mean": 0.018, "order_parameter_mean": 0.9}
+    return {**gait(w, blc, **over), **row, "controller.beta": 1.5e-3}
 
 
 def test_animal_section_ranks_trials_by_the_objective_admissible_first(tmp_path):
