@@ -1,8 +1,8 @@
 # @package _global_
 # Body-length scaling (issue 12 item 4c): does the wave number grow in proportion to
 # the number of legs N at a fixed foothold spacing, as the follow-the-contact-point
-# invariant (W·d/L ≈ 1, L the leg span) predicts? N from 10 to 41 (the model's 20 is
-# S. polymorpha's 21 pairs less one), 10 seeds each, flat ground, MuJoCo.
+# invariant (W·d/L ≈ 1, L the leg span) predicts? N from 10 to 41 around the default
+# 20 (41: twice its leg span), 10 seeds each, flat ground, MuJoCo.
 #   python -m experiments.run -m +experiment=n_legs_study hydra.launcher.n_jobs=2   (50 runs)
 # docs/gait.md has the result.
 defaults:

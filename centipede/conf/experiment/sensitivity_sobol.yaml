@@ -24,7 +24,7 @@ hydra:
       method: sobol
       seed: 0
       # Saltelli design without second-order terms: N (k + 2) = 16 × 6 = 96 points,
-      # the ≈ 100 runs two shared cores give in ≈ 50 min. The scrambled Sobol' sequence
+      # the ≈ 100 runs two shared cores give in ≈ 35 min. The scrambled Sobol' sequence
       # is nested (its first N/2 base samples are the N/2 design, tests/test_design.py),
       # so the indices at N = 8 (the first 48 jobs) show whether N = 16 was enough.
       samples: 16
