@@ -162,6 +162,67 @@ def test_sobol_indices_of_a_known_metric_and_refusal_of_holes(tmp_path):
     means.loc[7, "y"] = np.nan
     with pytest.raises(ValueError, match="1 of 1024 points have no value"):
         sobol_indices(design, means, ["y"])
+    means["y"] = 1.0  # e.g. valid_fraction when every run ended ok
+    with pytest.raises(ValueError, match="1 at every point, no variance to apportion"):
+        sobol_indices(design, means, ["y"])
+
+
+def test_sobol_intervals_are_the_same_on_every_call_even_for_design_seed_0(tmp_path):
+    """SALib seeds the Sobol' bootstrap only for a truthy seed: design seed 0 (the
+    experiments') must still give bit-identical intervals call after call."""
+    design, summary = _synthetic_sweep(
+        tmp_path, {**SOBOL, "seed": 0, "samples": 64}, lambda a, b: a * b, seeds=(0,)
+    )
+    means = point_means(design, summary, ["y"])
+    np.random.seed(1)  # the global state SALib would otherwise draw from
+    first = sobol_indices(design, means, ["y"])
+    np.random.seed(2)
+    assert first.equals(sobol_indices(design, means, ["y"]))
+
+
+def test_the_sobol_design_is_nested_and_its_prefix_gives_the_smaller_designs_indices(
+    tmp_path,
+):
+    """The first n·(k + 2) points of the N-sample design are the n-sample design, bit
+    for bit (scrambled Sobol' sequence, same seed), so ``base_samples=n`` on the N-run
+    is the n-design's analysis: how the indices move from N/2 to N says whether N was
+    enough (docs/gait.md §2)."""
+    _, x256 = sample(SOBOL)
+    _, x64 = sample({**SOBOL, "samples": 64})
+    assert np.array_equal(x256[: 64 * 4], x64)
+
+    def curve(a: float, b: float) -> float:  # with an interaction, so ST ≠ S1
+        return 3.0 * a + 0.2 * a * b
+
+    design, summary = _synthetic_sweep(tmp_path / "n256", SOBOL, curve, seeds=(0,))
+    small, small_summary = _synthetic_sweep(
+        tmp_path / "n64", {**SOBOL, "samples": 64}, curve, seeds=(0,)
+    )
+    full = point_means(design, summary, ["y"])
+    prefix = sobol_indices(design, full, ["y"], base_samples=64)
+    alone = sobol_indices(small, point_means(small, small_summary, ["y"]), ["y"])
+    cols = ["S1", "S1_conf", "ST", "ST_conf"]
+    assert np.array_equal(prefix[cols].to_numpy(), alone[cols].to_numpy())
+    assert (prefix["base_samples"] == 64).all()
+    assert (sobol_indices(design, full, ["y"])["base_samples"] == 256).all()
+    for bad in (3, 512, 1):
+        with pytest.raises(ValueError, match="a power of two in"):
+            sobol_indices(design, full, ["y"], base_samples=bad)
+
+
+def test_the_sobol_page_shows_s1_st_their_intervals_and_the_interactions(tmp_path):
+    """y = a·b over the ranges has an interaction: ST > S1 for both parameters; the page
+    and its CSV carry S1, ST, their 95 % half-widths and ST − S1."""
+    from centipede.report.sensitivity import write_sensitivity_report
+
+    design, summary = _synthetic_sweep(tmp_path, {**SOBOL, "samples": 64}, lambda a, b: a * b)
+    summary.rename(columns={"y": "wave_number_lags"}).to_parquet(tmp_path / "summary.parquet")
+    page = write_sensitivity_report(tmp_path, ["wave_number_lags"]).read_text()
+    for column in ("S1", "S1_conf", "ST", "ST_conf", "ST − S1"):
+        assert f"<th>{column}</th>" in page
+    assert "Sobol indices (SALib) of 2 parameters" in page
+    ix = pd.read_csv(tmp_path / "sensitivity" / "indices.csv")
+    assert (ix["ST"] > ix["S1"]).all() and (ix["S1_conf"] > 0).all()
 
 
 def test_a_design_runs_through_the_cli_and_resumes(tmp_path):
