@@ -96,6 +96,15 @@ def _objective(summary: dict[str, Any], key: str) -> float:
     summary (`centipede.analysis.animal.OBJECTIVES`); NaN if it has none."""
     if key in OBJECTIVES:
         return OBJECTIVES[key](summary)
+    if key not in summary and summary.get("status") == "ok":  # a typo, not a failed run
+        numbers = sorted(k for k, v in summary.items() if isinstance(v, (int, float)))
+        log.error(
+            "objective=%s is not in the run's summary: every trial will score NaN. "
+            "Composites: %s; summary numbers: %s",
+            key,
+            ", ".join(sorted(OBJECTIVES)),
+            ", ".join(numbers),
+        )
     value = summary.get(key)
     return float(value) if isinstance(value, (int, float)) and math.isfinite(value) else math.nan
 

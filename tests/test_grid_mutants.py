@@ -172,3 +172,20 @@ def test_objective_is_the_summary_number(value, expect):
 )
 def test_objective_of_a_run_without_that_number_is_nan(summary):
     assert math.isnan(_objective(summary, "speed"))
+
+
+def test_an_objective_missing_from_a_finished_run_says_so(caplog):
+    """A key no summary has (a typo) scores NaN on every trial: the first finished run
+    says so, with the names it could have meant; a run that failed before its metrics
+    (no "ok") stays quiet, its NaN is its failure."""
+    with caplog.at_level("ERROR"):
+        assert math.isnan(_objective({"status": "ok", "speed": 0.04}, "sped"))
+    assert len(caplog.records) == 1
+    message = caplog.records[0].getMessage()
+    assert "objective=sped is not in the run's summary" in message
+    assert "animal_distance" in message and "speed" in message
+    caplog.clear()
+    with caplog.at_level("ERROR"):
+        assert math.isnan(_objective({"status": "diverged"}, "speed"))
+        assert _objective({"status": "ok", "speed": 0.04}, "speed") == 0.04
+    assert caplog.records == []
