@@ -175,7 +175,7 @@ def test_objective_of_a_run_without_that_number_is_nan(summary):
 
 
 def test_an_objective_missing_from_a_finished_run_says_so(caplog):
-    """A key no summary has (a typo) scores NaN on every trial: the first finished run
+    """A key no summary has (a typo) scores NaN on every trial: each finished run
     says so, with the names it could have meant; a run that failed before its metrics
     (no "ok") stays quiet, its NaN is its failure."""
     with caplog.at_level("ERROR"):
