@@ -1,0 +1,132 @@
+"""The PyBullet adapter's sensing and terrain events read back from the engine
+(mutation campaign, docs/testing.md): joint coordinates in SI from the engine's
+millimetres, each foot's own contacts, penetration, a lost foot and a removed piece —
+on a 4-legged robot, one physics step at most."""
+
+import numpy as np
+import pybullet
+import pytest
+
+from centipede.config import PybulletConfig, RobotConfig, SimConfig
+from centipede.engine.pybullet_world import PybulletWorld
+from centipede.kinematics import JointCoordinates
+from centipede.units import ENGINE_UNITS as U
+from terrains.model import GroundPiece, Terrain
+
+N = 4
+ROBOT = RobotConfig(n_legs=N)
+TERRAIN = Terrain(
+    pieces=(
+        GroundPiece("left", -0.2, -0.03, 0.0, 0.01),
+        GroundPiece("right", -0.03, 0.2, 0.0, 0.01),
+    )
+)
+
+
+@pytest.fixture
+def world(tmp_path):
+    with PybulletWorld(ROBOT, SimConfig(), PybulletConfig(), TERRAIN, tmp_path / "r.urdf") as w:
+        yield w
+
+
+def standing(sink: float = 10e-6) -> JointCoordinates:
+    """Straight legs 9.300, 9.302, 9.304, 9.306 mm long under a level body, the first
+    foot ``sink`` (m) into the ground at z = 0 and each next one 2 µm deeper: every foot
+    touches, each with its own load (all over the piece "right", x > −30 mm)."""
+    leg = 9.3e-3 + 2e-6 * np.arange(N)
+    return JointCoordinates(
+        root=np.array([0.0, leg[0] + ROBOT.foot_radius - sink, 0.0]),
+        pitch=np.zeros(N - 1),
+        hip=np.zeros(N),
+        leg=leg,
+    )
+
+
+def _contact_normals(w: PybulletWorld) -> tuple[np.ndarray, float]:
+    """Summed normal force per foot (N) and the most negative distance (m), from the
+    engine's own contact list."""
+    normal = np.zeros(N)
+    deepest = 0.0
+    for cp in pybullet.getContactPoints(bodyA=w.robot_id, physicsClientId=w.client):
+        leg = w._link_to_foot[cp[3]]
+        normal[leg] += cp[9] / U.force
+        deepest = min(deepest, cp[8] / U.length)
+    return normal, deepest
+
+
+def test_joint_state_is_the_pose_in_si_with_every_role_in_place(world):
+    q0 = JointCoordinates(
+        root=np.array([1e-3, 0.02, 0.01]),
+        pitch=np.array([0.02, -0.03, 0.04]),
+        hip=np.array([0.1, -0.2, 0.3, -0.4]),
+        leg=np.array([9e-3, 9.1e-3, 9.2e-3, 9.3e-3]),
+    )
+    world.set_pose(q0)
+    q, v = world.joint_state()
+    for role in ("root", "pitch", "hip", "leg"):
+        np.testing.assert_allclose(getattr(q, role), getattr(q0, role), rtol=1e-12, atol=1e-15)
+        np.testing.assert_array_equal(getattr(v, role), 0.0)
+    # the engine holds millimetres for lengths, radians for angles
+    states = pybullet.getJointStates(world.robot_id, world._all, physicsClientId=world.client)
+    raw = np.array([s[0] for s in states])
+    lay = world.layout
+    np.testing.assert_allclose(raw[lay.leg], q0.leg * U.length, rtol=1e-12)
+    np.testing.assert_allclose(raw[lay.root[:2]], q0.root[:2] * U.length, rtol=1e-12)
+    np.testing.assert_allclose(raw[lay.hip], q0.hip, rtol=1e-12)
+    assert world.joint_state() is world.joint_state()  # one read per engine state
+    pybullet.resetJointState(
+        world.robot_id, int(lay.leg[0]), 5.0, 250.0, physicsClientId=world.client
+    )
+    world.step(q0.hip, q0.leg)  # a new state: read again (velocities in m/s)
+    engine_leg, engine_rate = pybullet.getJointState(
+        world.robot_id, int(lay.leg[0]), physicsClientId=world.client
+    )[:2]
+    q, v = world.joint_state()
+    assert q.leg[0] == pytest.approx(engine_leg / U.length, rel=1e-12)
+    assert v.leg[0] == pytest.approx(engine_rate / U.length, rel=1e-12) and v.leg[0] > 0.1
+
+
+def test_contacts_read_each_foot_s_own_contacts_and_the_deepest_penetration(world):
+    world.set_pose(standing())
+    world.step(standing().hip, standing().leg)
+    reading = world.contacts(world.pose())
+    normal, deepest = _contact_normals(world)
+    assert (normal > 0).all() and np.unique(normal).size == N
+    np.testing.assert_allclose(reading.foot, normal, rtol=1e-12)
+    np.testing.assert_array_equal(reading.body, np.zeros(2 * N + 1))
+    assert reading.max_penetration == pytest.approx(-deepest, rel=1e-12) and deepest < 0
+    assert world.engine_warning() is None
+
+
+def test_no_contact_reads_zero_everywhere(world):
+    world.set_pose(standing(sink=-0.01))
+    world.step(standing().hip, standing().leg)
+    reading = world.contacts(world.pose())
+    assert reading.max_penetration == 0.0
+    assert not reading.foot.any() and not reading.body.any()
+    assert reading.foot.shape == (N,) and reading.body.shape == (2 * N + 1,)
+
+
+def test_a_lost_foot_touches_nothing_and_the_others_still_do(world):
+    world.lose_leg(2)
+    world.set_pose(standing())
+    world.step(standing().hip, standing().leg)
+    foot = world.contacts(world.pose()).foot
+    assert foot[2] == 0.0 and (np.delete(foot, 2) > 0).all()
+
+
+def test_a_removed_piece_is_felt_again_once_restored(world):
+    pose = standing()
+    world.remove_piece("right")
+    world.set_pose(pose)
+    world.step(pose.hip, pose.leg)
+    assert not world.contacts(world.pose()).foot.any()
+    world.restore_piece("right", 0.0)
+    world.set_pose(pose)
+    world.step(pose.hip, pose.leg)
+    assert (world.contacts(world.pose()).foot > 0).all()
+    position, orientation = pybullet.getBasePositionAndOrientation(
+        world.ground_ids["right"], physicsClientId=world.client
+    )
+    np.testing.assert_allclose(position, [0.085 * U.length, 0.0, -0.005 * U.length], rtol=1e-12)
+    assert orientation == (0.0, 0.0, 0.0, 1.0)
