@@ -8,11 +8,16 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats
 
+from analysis.synthetic_gait import empty
+from centipede.analysis import compute_metrics
 from centipede.analysis.convergence import centred_mean, smoothing_window
+from centipede.analysis.gait import wave_number_from_lags
+from centipede.analysis.run_files import TABLE_COLUMNS, load_run
 from centipede.analysis.samples import NO_PHASE, body_samples, leg_samples
 from centipede.analysis.speed import segment_length, speed_series, window_speed
-from centipede.analysis.statistics import bootstrap_interval, mean_interval, wilson
+from centipede.analysis.statistics import bootstrap_interval, fisher_exact, mean_interval, wilson
 from centipede.analysis.terrain import absences, pieces_present
 
 
@@ -182,3 +187,59 @@ def test_bootstrap_interval_of_two_values_lies_between_them():
     """Resamples of {0, 1} have means 0, ½ or 1: the 2.5 % and 97.5 % points are 0 and
     1 (each mean drawn with probability ¼, ½, ¼)."""
     assert bootstrap_interval(np.array([0.0, 1.0]), 0) == (0.5, 0.0, 1.0)
+
+
+def test_mean_interval_of_two_values():
+    """1, 3: mean 2, s = √2, half-width t(0.975, 1)·√2/√2 = 12.706."""
+    assert mean_interval(np.array([1.0, 3.0])) == pytest.approx((2.0, -10.7062047, 14.7062047))
+
+
+def test_bootstrap_interval_is_the_percentile_one_drawn_from_the_seed():
+    """A skewed sample, where the percentile and BCa intervals differ: the interval is
+    scipy's percentile bootstrap with 9999 resamples from ``default_rng(seed)``."""
+    v = np.array([0.0, 0.0, 0.0, 1.0, 5.0, 0.5])
+    expected = stats.bootstrap(
+        (v,), np.mean, n_resamples=9999, method="percentile", rng=np.random.default_rng(3)
+    ).confidence_interval
+    bca = stats.bootstrap((v,), np.mean, method="BCa", rng=np.random.default_rng(3))
+    assert bca.confidence_interval.low != expected.low  # the sample tells them apart
+    assert bootstrap_interval(v, 3) == (v.mean(), expected.low, expected.high)
+
+
+def test_fisher_exact_of_groups_of_one():
+    """1/1 against 0/1: the table [[1, 0], [0, 1]] and its mirror are the only ones with
+    these margins, each of probability ½: p = 1."""
+    assert fisher_exact(1, 1, 0, 1) == 1.0
+    assert math.isnan(fisher_exact(1, 1, 0, 0))
+
+
+def test_empty_stand_in_tables_have_the_documented_dtypes(tmp_path):
+    """A run directory with nothing in it: every table an empty frame whose float
+    columns are float (so that arithmetic on them works) and the others object."""
+    tables = load_run(tmp_path)
+    assert tables.missing == ("manifest.json", "legs.parquet", "body.parquet", "events.parquet")
+    for name in TABLE_COLUMNS:
+        frame = getattr(tables, name)
+        assert list(frame.columns) == list(TABLE_COLUMNS[name]) and frame.empty
+        for column in frame.columns:
+            expected = (
+                float
+                if column
+                in ("t", "foot_x", "foot_z", "x_l", "normal_force", "x", "z", "x_start", "x_end")
+                else object
+            )
+            assert frame[column].dtype == expected, (name, column)
+
+
+def test_undefined_metrics_series_are_float_columns():
+    _, series = compute_metrics(empty())
+    assert series.empty and all(dtype == np.float64 for dtype in series.dtypes)
+
+
+def test_wave_number_from_lags_needs_every_neighbour_pair():
+    """Three legs, two pairs: with either pair's cycles missing (no NaN anywhere) the
+    wave number is undefined; with both it is the sum of the mean lags."""
+    cycles = pd.DataFrame({"leg": [1, 1, 2, 3], "lag": [0.25, 0.75, 0.125, np.nan]})
+    assert wave_number_from_lags(cycles, 3) == 0.5 + 0.125
+    assert math.isnan(wave_number_from_lags(cycles[cycles["leg"] != 2], 3))
+    assert math.isnan(wave_number_from_lags(cycles[cycles["leg"] != 1], 3))
