@@ -1,0 +1,206 @@
+"""The sensitivity indices are SALib's, called with the documented settings, on a
+metric whose indices depend on every one of them (mutation campaign, docs/testing.md).
+
+y = a·b + a² over a ∈ [1, 2], b ∈ [5, 10] is non-linear and has an interaction, so
+Morris' μ, μ*, σ and their bootstrap interval, and Sobol' S1/ST and their intervals,
+all depend on the levels, the seed, the resamples and the confidence level: the
+module's numbers must equal SALib's own with exactly those (1e-12: the same
+computation). Known-answer checks of the estimators themselves are in test_design.py.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from SALib.analyze import morris, sobol
+
+from centipede.analysis.sensitivity import (
+    VALID,
+    Design,
+    morris_indices,
+    point_means,
+    sensitivity,
+    sobol_indices,
+)
+from centipede.design import sample, write_design
+
+PARAMS = {"controller.v_stance": [1.0, 2.0], "robot.leg_stiffness": [5.0, 10.0]}
+MORRIS = {"method": "morris", "seed": 3, "trajectories": 6, "levels": 4, "parameters": PARAMS}
+SOBOL = {"method": "sobol", "seed": 3, "samples": 16, "parameters": PARAMS}
+
+
+def _y(x: np.ndarray) -> np.ndarray:
+    return x[:, 0] * x[:, 1] + x[:, 0] ** 2
+
+
+def _design(settings: dict) -> tuple[Design, pd.DataFrame]:
+    """The design (its settings as given: SALib sampled with MORRIS/SOBOL's) and the
+    point means of y and z = 2y."""
+    problem, x = sample({**(MORRIS if settings["method"] == "morris" else SOBOL)})
+    points = pd.DataFrame(x, columns=problem["names"])
+    points.insert(0, "point", np.arange(len(x)))
+    means = pd.DataFrame({"point": points["point"], "y": _y(x), "z": 2 * _y(x)})
+    return Design(settings=settings, problem=problem, points=points), means
+
+
+def _salib_morris(design: Design, y: np.ndarray, seed: int, levels: int) -> dict:
+    x = design.points[design.names].to_numpy()
+    return morris.analyze(
+        design.problem,
+        x,
+        y,
+        num_levels=levels,
+        conf_level=0.95,
+        num_resamples=1000,
+        print_to_console=False,
+        seed=seed,
+    )
+
+
+@pytest.mark.parametrize(
+    "settings, seed, levels",
+    [
+        ({"method": "morris", "seed": 5, "levels": 4}, 5, 4),
+        ({"method": "morris"}, 0, 4),  # SALib's sampler's defaults
+    ],
+)
+def test_morris_indices_are_salib_s_with_the_design_s_settings(settings, seed, levels, capsys):
+    design, means = _design(settings)
+    ix = morris_indices(design, means, ["y", "z"])
+    assert capsys.readouterr().out == ""  # nothing printed
+    assert list(ix.columns) == [
+        "metric",
+        "parameter",
+        "mu_star",
+        "mu_star_conf",
+        "mu",
+        "sigma",
+        "trajectories",
+        "trajectories_dropped",
+    ]
+    assert ix["metric"].tolist() == ["y", "y", "z", "z"]
+    assert ix["parameter"].tolist() == design.names * 2
+    for metric, scale in (("y", 1.0), ("z", 2.0)):
+        expected = _salib_morris(
+            design, scale * _y(design.points[design.names].to_numpy()), seed, levels
+        )
+        rows = ix[ix["metric"] == metric]
+        for key in ("mu_star", "mu_star_conf", "mu", "sigma"):
+            np.testing.assert_allclose(rows[key], expected[key], rtol=1e-12, err_msg=key)
+    assert (ix["trajectories"] == 6).all() and (ix["trajectories_dropped"] == 0).all()
+    assert ix["mu_star_conf"].gt(0).all() and ix["sigma"].gt(0).all()  # a real interval
+
+
+def test_morris_needs_two_complete_trajectories():
+    design, means = _design(MORRIS)
+    k = len(design.names) + 1  # points per trajectory
+    two = means.copy()
+    two.loc[2 * k :, "y"] = np.nan  # trajectories 3–6 incomplete: 2 remain
+    ix = morris_indices(design, two, ["y"])
+    assert (ix["trajectories"] == 2).all() and (ix["trajectories_dropped"] == 4).all()
+    one = means.copy()
+    one.loc[k:, "y"] = np.nan
+    with pytest.raises(ValueError, match=r"^y: fewer than 2 complete trajectories \(1\)$"):
+        morris_indices(design, one, ["y"])
+
+
+@pytest.mark.parametrize("settings, seed", [(dict(SOBOL, seed=5), 5), ({"method": "sobol"}, 0)])
+def test_sobol_indices_are_salib_s_with_the_design_s_seed(settings, seed, capsys):
+    design, means = _design(settings)
+    ix = sobol_indices(design, means, ["y", "z"])
+    assert capsys.readouterr().out == ""
+    assert list(ix.columns) == ["metric", "parameter", "S1", "S1_conf", "ST", "ST_conf"]
+    assert ix["metric"].tolist() == ["y", "y", "z", "z"]
+    for metric, scale in (("y", 1.0), ("z", 2.0)):
+        expected = sobol.analyze(
+            design.problem,
+            scale * _y(design.points[design.names].to_numpy()),
+            calc_second_order=False,
+            conf_level=0.95,
+            num_resamples=1000,
+            print_to_console=False,
+            seed=np.random.default_rng(seed),
+        )
+        rows = ix[ix["metric"] == metric]
+        for key in ("S1", "S1_conf", "ST", "ST_conf"):
+            np.testing.assert_allclose(rows[key], expected[key], rtol=1e-12, err_msg=key)
+
+
+def test_sobol_intervals_of_the_default_seed_are_reproducible():
+    """Design seed 0 (the default): SALib's Sobol' analysis reads an int seed 0 as "no
+    seed" and draws its bootstrap from the global state; the module passes a generator,
+    so two analyses of one design give the same intervals, bit for bit."""
+    design, means = _design({"method": "sobol", "seed": 0})
+    first = sobol_indices(design, means, ["y"])
+    np.random.seed(1)  # the global state must not matter
+    pd.testing.assert_frame_equal(sobol_indices(design, means, ["y"]), first)
+
+
+def test_sobol_refuses_holes_naming_the_metric_and_their_number():
+    design, means = _design(SOBOL)
+    means.loc[[1, 4], "z"] = np.nan
+    n = len(means)
+    with pytest.raises(ValueError, match=rf"^z: 2 of {n} points have no value; Sobol'"):
+        sobol_indices(design, means, ["z"])
+
+
+def _sweep(tmp_path, settings: dict, metrics: dict) -> None:
+    """A design sweep folder: its design files and summary.parquet, one job per point."""
+    problem, x = sample(settings)
+    write_design(tmp_path, settings, problem, x)
+    table = pd.DataFrame(x, columns=problem["names"])
+    table.insert(0, "job", np.arange(len(x)))
+    table["status"] = "ok"
+    for name, values in metrics.items():
+        table[name] = values(x)
+    table.to_parquet(tmp_path / "summary.parquet", index=False)
+
+
+def test_sensitivity_of_a_sweep_folder(tmp_path):
+    """The chosen metrics that the summary has (and the valid fraction), the indices
+    of each, and the metrics without indices with the reason."""
+    _sweep(
+        tmp_path,
+        MORRIS,
+        {
+            "speed": _y,
+            # only the first trajectory (points 0–2) has a value
+            "step_period": lambda x: np.where(np.arange(len(x)) < 3, 1.0, np.nan),
+        },
+    )
+    design, means, ix, skipped = sensitivity(tmp_path, ["speed", "step_period", "absent", VALID])
+    assert design.method == "morris" and design.names == list(PARAMS)
+    assert list(means.columns) == ["point", "jobs", "speed", "step_period", VALID]
+    assert sorted(set(ix["metric"])) == ["speed", VALID]
+    speed = ix[ix["metric"] == "speed"]
+    expected = _salib_morris(design, _y(design.points[design.names].to_numpy()), 3, 4)
+    np.testing.assert_allclose(speed["mu_star"], expected["mu_star"], rtol=1e-12)
+    assert skipped == {"step_period": "step_period: fewer than 2 complete trajectories (1)"}
+
+
+def test_sensitivity_uses_the_method_of_the_design(tmp_path):
+    _sweep(tmp_path, SOBOL, {"speed": _y})
+    _, _, ix, skipped = sensitivity(tmp_path)  # the default metrics the summary has
+    assert sorted(set(ix["metric"])) == ["speed", VALID] and skipped == {}
+    assert "S1" in ix.columns
+
+
+def test_sensitivity_refuses_a_sweep_without_any_usable_metric(tmp_path):
+    _sweep(tmp_path, MORRIS, {"speed": lambda x: np.full(len(x), np.nan)})
+    with pytest.raises(ValueError, match=r"^none of the metrics \['absent'\] is in the summary$"):
+        sensitivity(tmp_path, ["absent"])
+    with pytest.raises(
+        ValueError,
+        match=r"^no metric has indices: speed: fewer than 2 complete trajectories \(0\)$",
+    ):
+        sensitivity(tmp_path, ["speed"])
+
+
+def test_point_means_of_one_job_per_point_are_the_values(tmp_path):
+    _sweep(tmp_path, MORRIS, {"speed": _y})
+    design, means, _, _ = sensitivity(tmp_path, ["speed"])
+    np.testing.assert_allclose(means["speed"], _y(design.points[design.names].to_numpy()))
+    assert (means["jobs"] == 1).all()
+    summary = pd.read_parquet(tmp_path / "summary.parquet")
+    assert point_means(design, summary, ["speed"])["speed"].equals(means["speed"])
