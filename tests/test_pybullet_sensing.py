@@ -130,3 +130,26 @@ def test_a_removed_piece_is_felt_again_once_restored(world):
     )
     np.testing.assert_allclose(position, [0.085 * U.length, 0.0, -0.005 * U.length], rtol=1e-12)
     assert orientation == (0.0, 0.0, 0.0, 1.0)
+
+
+def test_two_worlds_in_one_process_keep_their_own_pieces(tmp_path):
+    """Each world talks to its own client: removing and restoring a piece in the
+    second world (client ≠ 0) changes that world only."""
+    make = lambda k: PybulletWorld(  # noqa: E731
+        ROBOT, SimConfig(), PybulletConfig(), TERRAIN, tmp_path / f"r{k}.urdf"
+    )
+    with make(0) as first, make(1) as second:
+        assert first.client != second.client
+        second.remove_piece("right")
+        pose = standing()
+        for w in (first, second):
+            w.set_pose(pose)
+            w.step(pose.hip, pose.leg)
+        assert (first.contacts(first.pose()).foot > 0).all()
+        assert not second.contacts(second.pose()).foot.any()
+        second.restore_piece("right", 1e-3)  # 1 mm higher, in the second world only
+        for w in (first, second):
+            position, _ = pybullet.getBasePositionAndOrientation(
+                w.ground_ids["right"], physicsClientId=w.client
+            )
+            assert position[2] == pytest.approx((-0.005 + (w is second) * 1e-3) * U.length)

@@ -14,6 +14,7 @@ from centipede.report.multirun import (
     job_directories,
     job_state,
     parse_overrides,
+    swept_parameters,
 )
 
 
@@ -164,3 +165,7 @@ def test_job_state_leaves_out_the_run_s_own_bookkeeping(tmp_path):
     )
     assert job_state(d) == {"status": "diverged", "reason": "NaN at t = 1 s", "speed": 0.01}
     assert job_state(None) == {"status": "missing", "reason": "not started (no directory)"}
+
+
+def test_a_table_without_parameters_has_none_swept():
+    assert swept_parameters(pd.DataFrame({"seed": [0, 1]})) == []
