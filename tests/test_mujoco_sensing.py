@@ -173,3 +173,13 @@ def test_feet_over_a_removed_piece_feel_nothing(removed):
     w.advance(1)
     feel = w.contacts(w.pose()).foot
     assert (feel > 0).all() if not removed else not feel.any()
+
+
+@pytest.mark.parametrize("steps", [0, 1, 3])
+def test_advance_takes_exactly_the_steps_asked(steps):
+    w = world()
+    w.set_pose(pose())
+    q = w.joint_state()
+    w.advance(steps)
+    assert w.data.time == pytest.approx(steps * MujocoConfig().physics_dt, rel=1e-12)
+    assert (w.joint_state() is q) is False  # read again after any advance

@@ -9,7 +9,7 @@ import pytest
 
 from centipede.config import PybulletConfig, RobotConfig, SimConfig
 from centipede.engine.pybullet_world import PybulletWorld
-from centipede.kinematics import JointCoordinates
+from centipede.kinematics import JointCoordinates, forward_kinematics
 from centipede.units import ENGINE_UNITS as U
 from terrains.model import GroundPiece, Terrain
 
@@ -153,3 +153,33 @@ def test_two_worlds_in_one_process_keep_their_own_pieces(tmp_path):
                 w.ground_ids["right"], physicsClientId=w.client
             )
             assert position[2] == pytest.approx((-0.005 + (w is second) * 1e-3) * U.length)
+
+
+def test_pose_is_the_kinematics_of_the_joint_positions_once_per_state(world):
+    q0 = standing(sink=-0.01)
+    world.set_pose(q0)
+    expected = forward_kinematics(ROBOT, world.joint_state()[0])
+    pose = world.pose()
+    np.testing.assert_array_equal(pose.r_l, expected.r_l)
+    np.testing.assert_array_equal(pose.r_c, expected.r_c)
+    assert world.pose() is pose  # computed once per engine state
+    world.step(q0.hip, q0.leg)  # falling: a new state, a new pose
+    assert world.pose() is not pose
+    np.testing.assert_array_equal(
+        world.pose().r_t, forward_kinematics(ROBOT, world.joint_state()[0]).r_t
+    )
+
+
+def test_a_lost_leg_in_the_second_world_only(tmp_path):
+    make = lambda k: PybulletWorld(  # noqa: E731
+        ROBOT, SimConfig(), PybulletConfig(), TERRAIN, tmp_path / f"r{k}.urdf"
+    )
+    with make(0) as first, make(1) as second:
+        second.lose_leg(0)
+        pose = standing()
+        for w in (first, second):
+            w.set_pose(pose)
+            w.step(pose.hip, pose.leg)
+        assert (first.contacts(first.pose()).foot > 0).all()
+        foot = second.contacts(second.pose()).foot
+        assert foot[0] == 0.0 and (foot[1:] > 0).all()

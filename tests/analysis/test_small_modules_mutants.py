@@ -13,7 +13,8 @@ from scipy import stats
 from analysis.synthetic_gait import empty
 from centipede.analysis import compute_metrics
 from centipede.analysis.convergence import centred_mean, smoothing_window
-from centipede.analysis.gait import wave_number_from_lags
+from centipede.analysis.gait import leg_statistics, wave_number_from_lags
+from centipede.analysis.metrics import read_metrics_series
 from centipede.analysis.run_files import TABLE_COLUMNS, load_run
 from centipede.analysis.samples import NO_PHASE, body_samples, leg_samples
 from centipede.analysis.speed import segment_length, speed_series, window_speed
@@ -243,3 +244,81 @@ def test_wave_number_from_lags_needs_every_neighbour_pair():
     assert wave_number_from_lags(cycles, 3) == 0.5 + 0.125
     assert math.isnan(wave_number_from_lags(cycles[cycles["leg"] != 2], 3))
     assert math.isnan(wave_number_from_lags(cycles[cycles["leg"] != 1], 3))
+
+
+def test_events_at_one_time_apply_in_their_recorded_order():
+    """18 events of piece "a" at t = 1 s, alternating remove/restore (the last one a
+    restore), listed before three removes at 0.5 s: the time sort must keep the
+    recorded order of simultaneous events (a quicksort of this table puts a remove
+    last)."""
+    events = pd.DataFrame(
+        {
+            "t": np.r_[np.ones(18), np.full(3, 0.5)],
+            "event": ["remove", "restore"] * 9 + ["remove"] * 3,
+            "piece": ["a"] * 21,
+        }
+    )
+    assert [p["name"] for p in pieces_present(LAYOUT[:1], events, 1.0)] == ["a"]
+    # each restore at 1 s ends an absence (the first one begun at 0.5 s), and the last
+    # event is a restore: no absence runs to the end
+    assert absences(LAYOUT[:1], events, 2.0) == [("a", 0.5, 1.0)] + [("a", 1.0, 1.0)] * 8
+
+
+def test_leg_statistics_per_leg_of_hand_made_cycles():
+    """Leg 1: two cycles (periods 0.5 and 0.75 s, duty 0.4 and 0.6, lags 0.25 and
+    NaN); leg 2: one cycle without a stance time; leg 3: none. Contact over the samples
+    at t ≥ 1 s only."""
+    cycles = pd.DataFrame(
+        {
+            "leg": [1, 1, 2],
+            "t": [0.0, 0.5, 0.0],
+            "period": [0.5, 0.75, 0.25],
+            "lag": [0.25, np.nan, 0.125],
+            "stance": [0.2, 0.45, np.nan],  # leg 2 without a lift-off: its lag counts
+            "duty_factor": [0.4, 0.6, np.nan],
+        }
+    )
+    contact = np.array([[True, True, True], [True, False, False], [False, False, True]])
+    samples = leg_samples(
+        pd.DataFrame(
+            {
+                "t": np.repeat([0.0, 1.0, 2.0], 3),
+                "leg": np.tile([1, 2, 3], 3),
+                "phase": 0,
+                "wait": False,
+                "contact": contact.ravel(),
+                "foot_x": 0.0,
+                "foot_z": 0.0,
+                "normal_force": 0.0,
+            }
+        ),
+        3,
+    )
+    stats = leg_statistics(cycles, samples, 1.0)
+    assert list(stats.columns) == [
+        "leg",
+        "cycles",
+        "period",
+        "duty_factor",
+        "lag",
+        "contact_fraction",
+    ]
+    assert stats["leg"].tolist() == [1, 2, 3]
+    assert stats["cycles"].tolist() == [2, 1, 0]
+    np.testing.assert_array_equal(stats["period"], [0.625, 0.25, np.nan])
+    np.testing.assert_allclose(stats["duty_factor"], [0.5, np.nan, np.nan])
+    np.testing.assert_allclose(stats["lag"], [0.25, 0.125, np.nan])
+    np.testing.assert_array_equal(stats["contact_fraction"], [0.5, 0.0, 0.5])
+    late = leg_statistics(cycles, samples, 2.0)  # only the last sample
+    np.testing.assert_array_equal(late["contact_fraction"], [0.0, 0.0, 1.0])
+    none = leg_statistics(cycles, samples, 3.0)  # no sample at or after t_from
+    assert none["contact_fraction"].isna().all() and len(none) == 3
+    assert none["contact_fraction"].dtype == np.float64
+
+
+def test_read_metrics_series(tmp_path):
+    assert read_metrics_series(tmp_path) is None
+    frame = pd.DataFrame({"t": [0.0, 0.01], "speed": [0.5, 0.25]})
+    frame.to_parquet(tmp_path / "metrics.parquet", index=False)
+    pd.testing.assert_frame_equal(read_metrics_series(tmp_path), frame)
+    pd.testing.assert_frame_equal(read_metrics_series(str(tmp_path)), frame)
