@@ -204,3 +204,80 @@ def test_point_means_of_one_job_per_point_are_the_values(tmp_path):
     assert (means["jobs"] == 1).all()
     summary = pd.read_parquet(tmp_path / "summary.parquet")
     assert point_means(design, summary, ["speed"])["speed"].equals(means["speed"])
+
+
+def _summary(design: Design, seeds: int = 2) -> pd.DataFrame:
+    """``seeds`` ok jobs per point (points outermost), each with its point's values and
+    the metric y of its point."""
+    x = design.points[design.names].to_numpy()
+    rows = np.repeat(np.arange(len(x)), seeds)
+    table = pd.DataFrame(x[rows], columns=design.names)
+    table.insert(0, "job", np.arange(len(rows)))
+    table["status"] = "ok"
+    table["y"] = _y(x)[rows]
+    return table
+
+
+def test_point_means_refuse_a_summary_that_is_not_the_design_s():
+    design, _ = _design(MORRIS)
+    summary = _summary(design)
+    with pytest.raises(
+        ValueError,
+        match=r"^summary.parquet has no column for design parameters \['robot.leg_stiffness'\]$",
+    ):
+        point_means(design, summary.drop(columns="robot.leg_stiffness"), ["y"])
+    n = len(summary)
+    with pytest.raises(ValueError, match=rf"^{n - 1} jobs for 18 design points: not a whole"):
+        point_means(design, summary.iloc[:-1], ["y"])
+    for rel in (1e-9, 1e-6):  # a recorded value off by a relative 1e-9 is another point
+        wrong = summary.copy()
+        wrong.loc[13, "controller.v_stance"] *= 1 + rel
+        wrong.loc[0, design.names] = np.nan  # a job without values (missing) is not judged
+        with pytest.raises(
+            ValueError, match=r"^job 13's parameters are not those of design point 6$"
+        ):
+            point_means(design, wrong, ["y"])
+
+
+def test_point_means_of_failed_missing_and_non_numeric_jobs():
+    design, _ = _design(MORRIS)
+    summary = _summary(design)
+    last = len(design.points) - 1
+    summary.loc[summary["job"] >= 2 * last, "status"] = "error"  # the last point failed
+    summary.loc[summary["job"] < 2, "status"] = ["missing", "running"]  # point 0: not run
+    summary["y"] = summary["y"].astype(object)
+    summary.loc[2, "y"] = "n/a"  # point 1, an ok job without a number
+    means = point_means(design, summary, ["y", VALID])
+    assert means["jobs"].tolist() == [0] + [2] * (last - 1) + [0]
+    assert np.isnan(means.loc[0, VALID]) and means.loc[last, VALID] == 0.0
+    assert (means.loc[1 : last - 1, VALID] == 1.0).all()
+    x = design.points[design.names].to_numpy()
+    assert means.loc[1, "y"] == _y(x)[1]  # the other job of point 1
+    assert np.isnan(means.loc[0, "y"]) and np.isnan(means.loc[last, "y"])
+    np.testing.assert_allclose(means.loc[2 : last - 1, "y"], _y(x)[2:last], rtol=1e-12)
+
+
+def test_morris_reads_the_levels_of_the_design():
+    settings = dict(MORRIS, levels=6)
+    problem, x = sample(settings)
+    points = pd.DataFrame(x, columns=problem["names"])
+    points.insert(0, "point", np.arange(len(x)))
+    design = Design(settings=settings, problem=problem, points=points)
+    means = pd.DataFrame({"point": points["point"], "y": _y(x)})
+    ix = morris_indices(design, means, ["y"])
+    expected = _salib_morris(design, _y(x), 3, 6)
+    np.testing.assert_allclose(ix["mu_star_conf"], expected["mu_star_conf"], rtol=1e-12)
+    np.testing.assert_allclose(ix["mu"], expected["mu"], rtol=1e-12)
+
+
+def test_sensitivity_table_is_one_table_and_every_reason_is_listed(tmp_path):
+    nan = lambda x: np.full(len(x), np.nan)  # noqa: E731
+    _sweep(tmp_path, MORRIS, {"speed": _y, "duty_factor": _y, "a": nan, "b": nan})
+    _, _, ix, _ = sensitivity(tmp_path, ["speed", "duty_factor"])
+    assert ix.index.equals(pd.RangeIndex(4))  # rows numbered 0 … 3, not 0, 1, 0, 1
+    with pytest.raises(ValueError) as refused:
+        sensitivity(tmp_path, ["a", "b"])
+    assert str(refused.value) == (
+        "no metric has indices: a: fewer than 2 complete trajectories (0); "
+        "b: fewer than 2 complete trajectories (0)"
+    )
