@@ -322,3 +322,20 @@ def test_read_metrics_series(tmp_path):
     frame.to_parquet(tmp_path / "metrics.parquet", index=False)
     pd.testing.assert_frame_equal(read_metrics_series(tmp_path), frame)
     pd.testing.assert_frame_equal(read_metrics_series(str(tmp_path)), frame)
+
+
+def test_speeds_of_two_samples_and_of_repeated_times():
+    # two samples are enough for a speed
+    np.testing.assert_array_equal(
+        speed_series(np.array([0.0, 2.0]), np.array([0.0, 1.0]), 4.0), [0.5, 0.5]
+    )
+    # a repeated first time: the window still spans 0 → 1 s
+    assert window_speed(np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 2.0]), 0.0, 1.0) == 2.0
+
+
+def test_statistics_of_a_report_column_with_undefined_values():
+    """Report columns hold None where a metric is undefined (object dtype): they read
+    as NaN and are left out."""
+    column = pd.Series([0.5, None, 1.5], dtype=object)
+    assert mean_interval(column)[0] == 1.0
+    assert bootstrap_interval(column, 0)[0] == 1.0
