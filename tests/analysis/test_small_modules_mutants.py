@@ -142,14 +142,14 @@ def test_leg_samples_drop_rows_of_leg_zero():
 
 def test_body_samples_in_body_order_and_the_centroid_of_the_c_points():
     """N = 2: columns T_1, C_1, T_2, C_2, T_3; a row of a point the robot lacks (T_4,
-    C_0) is dropped; the missing C_2 at t = 1 reads NaN."""
+    C_0, C_3) is dropped; the missing C_2 at t = 1 reads NaN."""
     body = pd.DataFrame(
         {
-            "t": [0.0] * 5 + [1.0] * 3,
-            "point": ["T", "C", "T", "C", "T", "C", "T", "C"],
-            "index": [1, 1, 2, 2, 3, 1, 4, 0],
-            "x": [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0],
-            "z": [0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5],
+            "t": [0.0] * 5 + [1.0] * 4,
+            "point": ["T", "C", "T", "C", "T", "C", "T", "C", "C"],
+            "index": [1, 1, 2, 2, 3, 1, 4, 0, 3],
+            "x": [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+            "z": [0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5, 8.5],
         }
     )
     b = body_samples(body, 2)
