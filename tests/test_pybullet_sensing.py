@@ -183,3 +183,46 @@ def test_a_lost_leg_in_the_second_world_only(tmp_path):
         assert (first.contacts(first.pose()).foot > 0).all()
         foot = second.contacts(second.pose()).foot
         assert foot[0] == 0.0 and (foot[1:] > 0).all()
+
+
+def test_a_body_point_on_a_seam_gets_the_sum_of_its_contacts(tmp_path):
+    """A 2-leg robot lies on 5 mm blocks under T_1 and T_3 and on two blocks meeting
+    0.1 mm from T_2 (legs at their shortest, feet in the air): T_2's sphere touches
+    both, and its reading is the sum of the two contacts' normal forces, exactly.
+    Bullet puts the load on one of them (measured 1393.4 and 0.0 engine units, the
+    loaded one reported first), so "the last contact wins" reads 0 here."""
+    n = 2
+    robot = RobotConfig(n_legs=n)
+    pieces = [GroundPiece("ground", -0.1, 0.1, 0.0, 0.01)]
+    pieces += [
+        GroundPiece(f"block_{k}", -4e-3 * k - 0.5e-3, -4e-3 * k + 0.5e-3, 5e-3, 5e-3)
+        for k in (0, 2)
+    ]
+    pieces += [
+        GroundPiece("seam_a", -4.5e-3, -4.1e-3, 5e-3, 5e-3),
+        GroundPiece("seam_b", -4.1e-3, -3.5e-3, 5e-3, 5e-3),
+    ]
+    pose = JointCoordinates(
+        root=np.array([0.0, 5.5e-3 + 1e-5, 0.0]),
+        pitch=np.zeros(n - 1),
+        hip=np.zeros(n),
+        leg=np.full(n, robot.leg_length_min),
+    )
+    with PybulletWorld(
+        robot, SimConfig(), PybulletConfig(), Terrain(tuple(pieces)), tmp_path / "r.urdf"
+    ) as w:
+        w.set_pose(pose)
+        for _ in range(2000):
+            w.step(pose.hip, pose.leg)
+        reading = w.contacts(w.pose())
+        t2 = w.pose().r_t[1]
+        on_t2 = [
+            cp
+            for cp in pybullet.getContactPoints(bodyA=w.robot_id, physicsClientId=w.client)
+            if np.hypot(cp[5][0] / U.length - t2[0], cp[5][2] / U.length - t2[1]) < 1e-3
+        ]
+    names = {w.ground_ids[p]: p for p in ("seam_a", "seam_b")}
+    assert sorted(names.get(cp[2]) for cp in on_t2) == ["seam_a", "seam_b"]
+    assert sum(cp[9] for cp in on_t2) > 0
+    assert reading.body[2] == pytest.approx(sum(cp[9] for cp in on_t2) / U.force, rel=1e-12)
+    assert not reading.foot.any()
