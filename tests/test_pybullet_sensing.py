@@ -226,3 +226,15 @@ def test_a_body_point_on_a_seam_gets_the_sum_of_its_contacts(tmp_path):
     assert sum(cp[9] for cp in on_t2) > 0
     assert reading.body[2] == pytest.approx(sum(cp[9] for cp in on_t2) / U.force, rel=1e-12)
     assert not reading.foot.any()
+
+
+def test_joint_state_of_the_second_world_is_its_own(tmp_path):
+    make = lambda k: PybulletWorld(  # noqa: E731
+        ROBOT, SimConfig(), PybulletConfig(), TERRAIN, tmp_path / f"r{k}.urdf"
+    )
+    with make(0) as first, make(1) as second:
+        first.set_pose(standing(sink=-0.01))
+        second.set_pose(standing(sink=-0.02))
+        assert second.joint_state()[0].root[1] - first.joint_state()[0].root[1] == pytest.approx(
+            0.01, rel=1e-9
+        )

@@ -177,3 +177,17 @@ def test_a_parameter_only_some_jobs_set_to_one_value_is_not_swept():
     df = pd.DataFrame({"seed": [0, 1, 2], "robot.n_legs": [8, 8, None]})
     df.attrs["parameters"] = ["seed", "robot.n_legs"]
     assert swept_parameters(df) == ["seed"]
+
+
+def test_job_state_checks_the_recorded_tables_unless_told_not_to(tmp_path):
+    d = _job(
+        tmp_path,
+        "0_x",
+        ["seed=0"],
+        {"status": "ok", "tables": {"legs": {"rows": 3, "sha256": "0" * 64}}},
+    )
+    assert job_state(d) == {
+        "status": "corrupt",
+        "reason": "legs.parquet is missing (3 rows were recorded)",
+    }
+    assert job_state(d, verify=False) == {"status": "ok", "reason": None}
