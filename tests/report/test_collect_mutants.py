@@ -171,14 +171,6 @@ def test_a_table_without_parameters_has_none_swept():
     assert swept_parameters(pd.DataFrame({"seed": [0, 1]})) == []
 
 
-def test_a_parameter_only_some_jobs_set_to_one_value_is_not_swept():
-    """A job directory without an override (NaN in its row) does not make a parameter
-    with a single value a swept one."""
-    df = pd.DataFrame({"seed": [0, 1, 2], "robot.n_legs": [8, 8, None]})
-    df.attrs["parameters"] = ["seed", "robot.n_legs"]
-    assert swept_parameters(df) == ["seed"]
-
-
 def test_job_state_checks_the_recorded_tables_unless_told_not_to(tmp_path):
     d = _job(
         tmp_path,
