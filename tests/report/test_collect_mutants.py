@@ -165,6 +165,8 @@ def test_job_state_leaves_out_the_run_s_own_bookkeeping(tmp_path):
     )
     assert job_state(d) == {"status": "diverged", "reason": "NaN at t = 1 s", "speed": 0.01}
     assert job_state(None) == {"status": "missing", "reason": "not started (no directory)"}
+    marked = _job(tmp_path, "1_x", ["seed=1"], {"status": "ok", "complete": True, "speed": 0.02})
+    assert job_state(marked) == {"status": "ok", "reason": None, "speed": 0.02}
 
 
 def test_a_table_without_parameters_has_none_swept():
