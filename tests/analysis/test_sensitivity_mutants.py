@@ -105,12 +105,23 @@ def test_morris_needs_two_complete_trajectories():
         morris_indices(design, one, ["y"])
 
 
-@pytest.mark.parametrize("settings, seed", [(dict(SOBOL, seed=5), 5), ({"method": "sobol"}, 0)])
+@pytest.mark.parametrize(
+    "settings, seed", [(dict(SOBOL, seed=5), 5), ({"method": "sobol", "samples": 16}, 0)]
+)
 def test_sobol_indices_are_salib_s_with_the_design_s_seed(settings, seed, capsys):
     design, means = _design(settings)
     ix = sobol_indices(design, means, ["y", "z"])
     assert capsys.readouterr().out == ""
-    assert list(ix.columns) == ["metric", "parameter", "S1", "S1_conf", "ST", "ST_conf"]
+    assert list(ix.columns) == [
+        "metric",
+        "parameter",
+        "S1",
+        "S1_conf",
+        "ST",
+        "ST_conf",
+        "base_samples",
+    ]
+    assert (ix["base_samples"] == 16).all()
     assert ix["metric"].tolist() == ["y", "y", "z", "z"]
     for metric, scale in (("y", 1.0), ("z", 2.0)):
         expected = sobol.analyze(
@@ -120,7 +131,7 @@ def test_sobol_indices_are_salib_s_with_the_design_s_seed(settings, seed, capsys
             conf_level=0.95,
             num_resamples=1000,
             print_to_console=False,
-            seed=np.random.default_rng(seed),
+            seed=seed + 1,  # SALib seeds only a truthy seed: the module adds 1
         )
         rows = ix[ix["metric"] == metric]
         for key in ("S1", "S1_conf", "ST", "ST_conf"):
@@ -129,9 +140,9 @@ def test_sobol_indices_are_salib_s_with_the_design_s_seed(settings, seed, capsys
 
 def test_sobol_intervals_of_the_default_seed_are_reproducible():
     """Design seed 0 (the default): SALib's Sobol' analysis reads an int seed 0 as "no
-    seed" and draws its bootstrap from the global state; the module passes a generator,
+    seed" and draws its bootstrap from the global state; the module passes seed + 1,
     so two analyses of one design give the same intervals, bit for bit."""
-    design, means = _design({"method": "sobol", "seed": 0})
+    design, means = _design({"method": "sobol", "seed": 0, "samples": 16})
     first = sobol_indices(design, means, ["y"])
     np.random.seed(1)  # the global state must not matter
     pd.testing.assert_frame_equal(sobol_indices(design, means, ["y"]), first)
@@ -182,7 +193,9 @@ def test_sensitivity_of_a_sweep_folder(tmp_path):
 def test_sensitivity_uses_the_method_of_the_design(tmp_path):
     _sweep(tmp_path, SOBOL, {"speed": _y})
     _, _, ix, skipped = sensitivity(tmp_path)  # the default metrics the summary has
-    assert sorted(set(ix["metric"])) == ["speed", VALID] and skipped == {}
+    assert sorted(set(ix["metric"])) == ["speed"]
+    # every job ended ok: the valid fraction has no variance to apportion
+    assert skipped == {VALID: f"{VALID}: 1 at every point, no variance to apportion"}
     assert "S1" in ix.columns
 
 
