@@ -272,11 +272,12 @@ class MujocoConfig:
     jacobian: str = "auto"
     #: Where MuJoCo's kinematic tree is rooted: "head" (the chain as drawn, the tree the
     #: scenario suite was validated with) or "middle" (the middle segment: the same
-    #: mechanism with half-length branches, so a sparser mass matrix; ≈ 25 % cheaper
-    #: steps at 20 legs, 20 % at 41). Both integrate the same equations of motion, but a
-    #: first-order step is linear in its own coordinates, so they differ by the order of
-    #: the integration error — enough to flip 8 of the 37 seed-specific MuJoCo scenario
-    #: tests, so "middle" is not the default (docs/engines.md).
+    #: mechanism with half-length branches, so a sparser mass matrix: the walking loop
+    #: 1.15× faster at 20 legs, 1.3× at 41, 2.3× at 100). Both integrate the same
+    #: equations of motion, but a first-order step is linear in its own coordinates, so
+    #: they differ by the order of the integration error — enough to flip 8 of the 37
+    #: seed-specific MuJoCo scenario tests, so "middle" is not the default
+    #: (docs/engines.md).
     tree_root: str = "head"
     #: Ratio of frictional to normal constraint impedance (MuJoCo's ``impratio``, with
     #: elliptic cones). MuJoCo's friction is soft: a foot held against the edge of a
