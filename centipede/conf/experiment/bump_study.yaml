@@ -1,6 +1,6 @@
 # @package _global_
 # Block height × controller variant × seed (three blocks 8 mm long, 16 mm apart).
-#   python -m experiments.run -m +experiment=bump_study
+#   python -m experiments.run -m +experiment=bump_study engine=mujoco hydra.launcher.n_jobs=2
 defaults:
   - override /terrain: bumps
 
@@ -16,4 +16,6 @@ hydra:
     params:
       terrain.height: 0.0005,0.001,0.0015
       controller: reflex,no_wait,no_following,no_contact_rules,baseline
-      seed: range(0,3)
+      # Ten seeds (issue 12 item 6): three could not rank 2/3 against 3/3; ten give
+      # Wilson intervals ≈ ±0.3 and let a Fisher test find a 10/10 vs 4/10 difference.
+      seed: range(0,10)
