@@ -139,9 +139,22 @@ def cycle_order(
     """R_k of the body cycles [t_first + kT, t_first + (k+1)T) that end by ``t_last``
     (s), from the step cycles of `centipede.analysis.gait.step_cycles` (all of the run),
     judged against ``null_lags`` (`initial_state_lags`; ``rng`` picks their subsets)."""
+    start, order, m = cycle_resultants(cycles, n_legs, t_first, t_last, period)
+    quantiles = {mm: null_quantile(null_lags, mm, rng) for mm in sorted(set(m[np.isfinite(order)]))}
+    threshold = np.array([quantiles.get(mm, math.nan) for mm in m])
+    threshold[~np.isfinite(order)] = math.nan
+    ordered = np.isfinite(order) & (order > np.nan_to_num(threshold, nan=np.inf))
+    return CycleOrder(period, start, order, m, threshold, ordered)
+
+
+def cycle_resultants(
+    cycles: pd.DataFrame, n_legs: int, t_first: float, t_last: float, period: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The body cycles of `cycle_order` without the null: their ``start`` (s), R_k (NaN:
+    undefined) and m_k (pairs with a lag), each (n_cycles,); none when the period is
+    undefined or there is no pair."""
     if not (np.isfinite(period) and period > 0) or n_legs < 2:
-        empty = np.zeros(0)
-        return CycleOrder(period, empty, empty, empty.astype(int), empty, empty.astype(bool))
+        return np.zeros(0), np.zeros(0), np.zeros(0, dtype=int)
     n_cycles = max(int(math.floor((t_last - t_first) / period + 1e-9)), 0)
     start = t_first + period * np.arange(n_cycles)
     valid = cycles.dropna(subset=["lag"])
@@ -158,11 +171,7 @@ def cycle_order(
     m = present.sum(axis=1)
     order = np.divide(np.abs(unit.sum(axis=1)), m, out=np.full(n_cycles, np.nan), where=m > 0)
     order[m < max((n_legs - 1) / 2, 1)] = np.nan
-    quantiles = {mm: null_quantile(null_lags, mm, rng) for mm in sorted(set(m[np.isfinite(order)]))}
-    threshold = np.array([quantiles.get(mm, math.nan) for mm in m])
-    threshold[~np.isfinite(order)] = math.nan
-    ordered = np.isfinite(order) & (order > np.nan_to_num(threshold, nan=np.inf))
-    return CycleOrder(period, start, order, m, threshold, ordered)
+    return start, order, m
 
 
 def runs(mask: np.ndarray) -> list[tuple[int, int]]:
