@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -56,7 +57,7 @@ from centipede.analysis.crossing import obstacle_extent
 from centipede.analysis.footholds import foothold_tolerance, footholds_under_body
 from centipede.analysis.gait import STANCE, step_cycles
 from centipede.analysis.order import cycle_resultants
-from centipede.analysis.run_files import RunTables
+from centipede.analysis.run_files import RunTables, load_run
 from centipede.analysis.samples import BodySamples, body_samples, leg_samples
 from centipede.analysis.statistics import bootstrap_interval
 from centipede.analysis.support import support_counts
@@ -291,3 +292,20 @@ def holm(p: np.ndarray) -> np.ndarray:
         running = max(running, min(1.0, (m - rank) * p[i]))
         out[i] = running
     return out
+
+
+def paired_windows(obstacle_runs: dict[int, Path], flat_runs: dict[int, Path]) -> pd.DataFrame:
+    """`window_rows` of every seed with an obstacle run and a flat run (run
+    directories by seed), with ``seed`` and the window lengths; a seed without a flat
+    run is left out (the pairing needs both)."""
+    flat_tracks: dict[int, GaitTracks] = {}
+    parts = []
+    for seed in sorted(obstacle_runs):
+        if seed not in flat_runs:
+            continue
+        tables = load_run(obstacle_runs[seed])
+        if seed not in flat_tracks:
+            flat_tracks[seed] = gait_tracks(load_run(flat_runs[seed]))
+        rows = window_rows(run_windows(tables), gait_tracks(tables), flat_tracks[seed])
+        parts.append(rows.assign(seed=seed, length=rows["t_to"] - rows["t_from"]))
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
