@@ -34,9 +34,12 @@ from centipede.analysis.obstacle_windows import (  # noqa: E402
     CONTRASTS,
     WINDOW_METRICS,
     contrast_tests,
+    gait_tracks,
     holm,
+    lag_window_check,
     paired_windows,
 )
+from centipede.analysis.run_files import load_run  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -123,6 +126,41 @@ def condition_tables(results: Path, flat_grid: str) -> tuple[pd.DataFrame, pd.Da
     for _, idx in table.groupby(["metric", "contrast"]).groups.items():
         table.loc[idx, "p_holm"] = holm(table.loc[idx, "p"].to_numpy(dtype=float))
     return pd.concat(per_seed, ignore_index=True), table
+
+
+#: Window lengths (s) of the check of wave number (a) on flat ground, from one flat step
+#: period (0.33 s) to six; windows every `LAG_CHECK_STEP` s from `LAG_CHECK_FROM` s.
+LAG_CHECK_LENGTHS = (0.33, 0.5, 0.67, 1.0, 2.0)
+LAG_CHECK_STEP = 0.1
+LAG_CHECK_FROM = 1.0
+
+
+def lag_check_table(flat: dict[int, Path]) -> str:
+    """Wave number (a) on short windows of the flat runs, against each run's own
+    last-half value: the share of windows where it is defined, the mean error and its
+    spread (waves)."""
+    parts = [
+        lag_window_check(
+            gait_tracks(load_run(d)), LAG_CHECK_LENGTHS, LAG_CHECK_STEP, LAG_CHECK_FROM
+        )
+        for d in flat.values()
+    ]
+    df = pd.concat(parts, ignore_index=True)
+    lines = [
+        f"### Wave number (a) on short windows of flat ground ({len(flat)} runs, windows "
+        f"every {LAG_CHECK_STEP:g} s from {LAG_CHECK_FROM:g} s, error against the run's "
+        "last half)\n",
+        "| window (s) | windows | defined | mean error | s.d. | largest abs. error |",
+        "|---|---|---|---|---|---|",
+    ]
+    for length, g in df.groupby("length"):
+        e = g["error"].to_numpy(dtype=float)
+        ok = np.isfinite(e)
+        lines.append(
+            f"| {length:g} | {len(g)} | {ok.mean():.1%} | {_fmt(e[ok].mean(), 2)} | "
+            f"{_fmt(e[ok].std(ddof=1), 2)} | {_fmt(np.abs(e[ok]).max(), 2)} |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def _fmt(v: float, digits: int = 3) -> str:
@@ -231,7 +269,9 @@ def main(argv: list[str] | None = None) -> None:
         "W (a) is undefined in a window shorter than 0.67 s or where a neighbour pair "
         "has no step cycle; such seeds are left out and counted.\n\n"
     )
-    (args.out / "obstacle_tables.md").write_text(text + markdown(per_seed, tests))
+    flat = run_dirs(args.results, args.flat, None, None)
+    tables = markdown(per_seed, tests) + "\n" + lag_check_table(flat)
+    (args.out / "obstacle_tables.md").write_text(text + tables)
     plot(tests, args.out / "figures" / "obstacle_windows.png")
     print(
         f"wrote {args.out / 'obstacle_tables.md'} and {args.out / 'figures/obstacle_windows.png'}"

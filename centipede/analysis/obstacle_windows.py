@@ -181,8 +181,7 @@ def window_metrics(tracks: GaitTracks, window: tuple[float, float] | None) -> di
     a, b = window
     inside = (tracks.t >= a) & (tracks.t < b)
     rows = np.flatnonzero(inside)
-    cycles = tracks.cycles[(tracks.cycles["t"] >= a) & (tracks.cycles["t"] < b)]
-    lags = abs(wave_number_from_pair_lags(pair_lags(cycles, tracks.n_legs)))
+    lags = _lags(tracks, a, b)
     whole = (tracks.order_start >= a) & (tracks.order_start + tracks.period <= b + 1e-9)
     in_rows = np.isin(tracks.spacing_row, rows)
     return {
@@ -309,3 +308,29 @@ def paired_windows(obstacle_runs: dict[int, Path], flat_runs: dict[int, Path]) -
         rows = window_rows(run_windows(tables), gait_tracks(tables), flat_tracks[seed])
         parts.append(rows.assign(seed=seed, length=rows["t_to"] - rows["t_from"]))
     return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+
+
+def lag_window_check(
+    tracks: GaitTracks, lengths: tuple[float, ...], step: float, t_from: float
+) -> pd.DataFrame:
+    """How wave number (a) behaves on short windows of one run: for each length L (s),
+    the windows [a, a + L) every ``step`` (s) from ``t_from`` to the end of the
+    recording; per window ``wave_number_lags`` (whatever `MIN_LAG_WINDOW` says) and its
+    ``error`` against (a) over the run's last half (the analysis window). Columns
+    ``length``, ``start``, ``wave_number_lags``, ``error``."""
+    half = ((tracks.t[0] + tracks.t_end) / 2, tracks.t_end) if tracks.t.size else (0.0, 0.0)
+    reference = _lags(tracks, *half)
+    rows = []
+    for length in lengths:
+        for a in np.arange(t_from, tracks.t_end - length + 1e-9, step):
+            w = _lags(tracks, float(a), float(a + length))
+            rows.append(
+                {"length": length, "start": float(a), "wave_number_lags": w, "error": w - reference}
+            )
+    return pd.DataFrame(rows)
+
+
+def _lags(tracks: GaitTracks, a: float, b: float) -> float:
+    """Wave number (a) of the step cycles starting in [a, b) (s)."""
+    cycles = tracks.cycles[(tracks.cycles["t"] >= a) & (tracks.cycles["t"] < b)]
+    return abs(wave_number_from_pair_lags(pair_lags(cycles, tracks.n_legs)))

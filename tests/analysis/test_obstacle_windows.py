@@ -24,6 +24,7 @@ from centipede.analysis.obstacle_windows import (
     contrast_tests,
     gait_tracks,
     holm,
+    lag_window_check,
     obstacle_windows,
     run_windows,
     sign_flip_p,
@@ -234,3 +235,15 @@ def test_holm_adjusts_step_down_and_keeps_undefined_values_out():
     out = holm(np.array([0.01, 0.04, 0.03, np.nan]))
     assert out[:3] == pytest.approx([0.03, 0.06, 0.06])
     assert math.isnan(out[3])
+
+
+def test_lag_window_check_on_the_synthetic_wave():
+    """Every window of two periods (0.76 s) holds a cycle of every pair and gives the
+    wave's 2 waves exactly (error 0 against the last half); a window shorter than one
+    period (0.3 s) leaves a pair without a cycle in some windows."""
+    tracks = gait_tracks(wave_gait())
+    check = lag_window_check(tracks, (0.3, 0.76), 0.1, 1.0).groupby("length")
+    long, short = check.get_group(0.76), check.get_group(0.3)
+    assert np.isfinite(long["error"]).all()
+    assert np.abs(long["error"]).max() < 1e-9
+    assert np.isnan(short["wave_number_lags"]).any()
