@@ -5,7 +5,7 @@ from the terrain grids' recorded runs of the paper's law (``controller=reflex``)
 
 reads the reflex runs of ``gap_study``, ``bump_study``, ``rough_study``,
 ``steps_windows`` and ``friction_study`` and, as flat ground, the runs of
-``reproduce_flat`` with the same seeds (``--flat`` names another flat grid), and writes
+``flat_windows`` with the same seeds (``--flat`` names another flat grid), and writes
 ``docs/obstacle_tables.md`` and ``docs/figures/obstacle_windows.png``. The windows, the
 metrics and the test are those of `centipede.analysis.obstacle_windows`. A grid whose
 summary.parquet is missing is skipped with a message.
@@ -254,7 +254,7 @@ def main(argv: list[str] | None = None) -> None:
         help="the grids' parent directory (default: $CENTIPEDE_RESULTS/multirun, as the grids)",
     )
     ap.add_argument("--out", type=Path, default=Path("docs"))
-    ap.add_argument("--flat", default="reproduce_flat", help="the flat grid (same seeds)")
+    ap.add_argument("--flat", default="flat_windows", help="the flat grid (same seeds)")
     args = ap.parse_args(argv)
     per_seed, tests = condition_tables(args.results, args.flat)
     if tests.empty:
