@@ -17,9 +17,7 @@ obstacle at once); the table gives both.
 
 from __future__ import annotations
 
-import argparse
 import functools
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,6 +38,7 @@ from centipede.analysis.obstacle_windows import (  # noqa: E402
     paired_windows,
 )
 from centipede.analysis.run_files import load_run  # noqa: E402
+from experiments.study_report import report_parser  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -246,14 +245,7 @@ def plot(tests: pd.DataFrame, path: Path) -> None:
 
 
 def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument(
-        "--results",
-        type=Path,
-        default=Path(os.environ.get("CENTIPEDE_RESULTS", "results")) / "multirun",
-        help="the grids' parent directory (default: $CENTIPEDE_RESULTS/multirun, as the grids)",
-    )
-    ap.add_argument("--out", type=Path, default=Path("docs"))
+    ap = report_parser(__doc__.splitlines()[0])
     ap.add_argument("--flat", default="flat_windows", help="the flat grid (same seeds)")
     args = ap.parse_args(argv)
     per_seed, tests = condition_tables(args.results, args.flat)
