@@ -95,8 +95,21 @@ def condition_rows(
         if "support_legs_min_crossing" in g:
             fewest = pd.to_numeric(g["support_legs_min_crossing"], errors="coerce").min()
             row["support_legs_min_crossing"] = fewest
+        if "crossing_validity_failures" in g:
+            row["invalid_crossings"] = invalid_crossings(g)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def invalid_crossings(g: pd.DataFrame) -> str:
+    """Why the runs that crossed without the body touching the ground failed the
+    validity criteria: each criterion with its number of runs ("" if none failed)."""
+    crossed = g["crossed"].astype("boolean").fillna(False)
+    touched = g["body_touched_ground"].astype("boolean").fillna(False)
+    failures = g.loc[crossed & ~touched, "crossing_validity_failures"].dropna().astype(str)
+    counts = pd.Series([f for text in failures for f in text.split(",") if f.strip()])
+    counts = counts.str.strip().value_counts()
+    return ", ".join(f"{name} {n}" for name, n in counts.items())
 
 
 def _num(v: float | None, digits: int = 3) -> str:
@@ -123,7 +136,9 @@ def _markdown(
 ) -> str:
     shown = [rates[c] for c in rates] + [label for label, _ in metrics.values()]
     fewest = "support_legs_min_crossing" in table
+    why = "invalid_crossings" in table
     head = [by, "controller", "seeds", *shown] + (["min. support legs"] if fewest else [])
+    head += ["crossed, body up, invalid: why (runs)"] if why else []
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     order = {c: i for i, c in enumerate(CONTROLLERS)}
     table = table.sort_values(
@@ -135,6 +150,8 @@ def _markdown(
         cells += [rate_cell(r, c) for c in rates] + [metric_cell(r, c) for c in metrics]
         if fewest:
             cells.append(_num(r["support_legs_min_crossing"]))
+        if why:
+            cells.append(str(r["invalid_crossings"]))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
