@@ -72,11 +72,12 @@ WINDOW_METRICS = (
     "order_parameter",
 )
 #: The shortest window (s) on which wave number (a) is reported: two step periods of
-#: the flat gait (0.33 s). Measured on flat ground (10 seeds, 10 s, windows every
-#: 50 ms, against the seed's last-5-s value; docs/gait.md §4): from 0.67 s on, (a) is
-#: defined in every window and its mean is within 0.03 waves of the long-window value,
-#: its spread across windows (s.d. 0.22 waves) the gait's own, as large as that of (b)
-#: (0.19); at 0.5 s 3 % of the windows leave a pair without a lag, at 0.33 s 37 %.
+#: the flat gait (0.33 s). Measured on the flat runs (`lag_window_check`; flat_windows,
+#: 10 seeds × 8 s, windows every 0.1 s from 1 s; docs/obstacle_tables.md): from 0.67 s
+#: on, (a) is defined in ≥ 99.7 % of the windows, and its error against the run's last
+#: half does not grow as the window shrinks (mean −0.08 … −0.09, s.d. 0.18 at 2 s,
+#: 0.22 at 0.67 s: the gait's own drift and fluctuation, not the estimator's); at
+#: 0.5 s 5 % of the windows leave a pair without a lag, at 0.33 s 35 %.
 MIN_LAG_WINDOW = 0.67
 #: Above this many seeds the sign-flip test draws `SIGN_FLIP_DRAWS` patterns instead
 #: of enumerating all 2ⁿ.
