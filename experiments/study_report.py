@@ -56,6 +56,7 @@ CROSSING_RATES = {
     "crossing_success": "success",
     "crossed": "crossed",
     "body_touched_ground": "body on the ground",
+    "diverged": "diverged",
 }
 #: Metrics of the crossing studies: (column, label, factor to the unit shown).
 CROSSING_METRICS = {
@@ -185,6 +186,9 @@ def _plot(table: pd.DataFrame, x: str, xlabel: str, title: str, path: Path) -> N
 
 
 def crossing_study(df: pd.DataFrame, x: str, xlabel: str, name: str, title: str, out: Path) -> str:
+    """The crossing table and figure of one grid; ``diverged``: the run stopped on a
+    numerical failure (`centipede.divergence`; its metrics cover what it recorded)."""
+    df = df.assign(diverged=df["status"] == "diverged")
     table = condition_rows(df, x, CROSSING_RATES, CROSSING_METRICS)
     _plot(table, x, xlabel, title, out / "figures" / f"study_{name}.png")
     return f"### {title}\n\n{_markdown(table, x, CROSSING_RATES, CROSSING_METRICS)}\n"

@@ -30,6 +30,8 @@ def _grid() -> pd.DataFrame:
                     "controller": controller,
                     "gap_mm": 8.0,
                     "seed": seed,
+                    "status": "ok",
+                    "diverged": False,
                     "crossing_success": ok,
                     "crossed": ok,
                     "body_touched_ground": None if controller == "reflex" else not ok,
