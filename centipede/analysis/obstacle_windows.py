@@ -225,12 +225,13 @@ def sign_flip_p(d: np.ndarray, seed: int = 0) -> float:
     """Two-sided p of the sign-flip test that the finite ``d`` are symmetric about 0,
     on their mean (`scipy.stats.permutation_test` of one sample flips signs): exact
     over all 2ⁿ patterns up to `EXACT_SIGN_FLIP_MAX` values, else `SIGN_FLIP_DRAWS`
-    drawn from ``seed``; NaN without values, 1 when every value is 0."""
+    drawn from ``seed``; NaN without values, 1 when every value is 0 or there is one
+    (its two sign patterns have the same |mean|)."""
     v = np.asarray(d, dtype=float)
     v = v[np.isfinite(v)]
     if v.size == 0:
         return math.nan
-    if not np.any(v):
+    if v.size == 1 or not np.any(v):
         return 1.0
     exact = v.size <= EXACT_SIGN_FLIP_MAX
     result = stats.permutation_test(

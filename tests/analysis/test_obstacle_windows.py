@@ -227,6 +227,7 @@ def test_sign_flip_p_is_the_share_of_sign_patterns_at_least_as_extreme():
     assert sign_flip_p(np.array([np.nan, 1.0, 1.0])) == pytest.approx(0.5)
     assert math.isnan(sign_flip_p(np.array([np.nan])))
     assert sign_flip_p(np.zeros(5)) == 1.0
+    assert sign_flip_p(np.array([0.4, np.nan])) == 1.0  # one value: both signs as extreme
 
 
 def test_holm_adjusts_step_down_and_keeps_undefined_values_out():
