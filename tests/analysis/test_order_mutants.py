@@ -36,7 +36,8 @@ def _cycles() -> pd.DataFrame:
     (R = 1, m = 3). Cycle 1: lags 0 and ½ (R = 0, m = 2), pair 1's starting exactly at
     the cycle's start. Cycle 2: pair 1 twice at opposite lags (no circular mean) and
     pair 3 once: m = 1 < 3/2, undefined. Left out: a step before the first cycle, one
-    at the end of the last, legs 0 and 4 (no pair on a four-leg body), a NaN lag."""
+    at the end of the last, legs 0 and 4 (no pair on a four-leg body), a NaN lag. A step
+    whose stance is unknown (NaN, a damaged table) still has its lag."""
     rows = [
         (0.5, 1, 0.25),
         (0.75, 2, 0.25),
@@ -52,7 +53,10 @@ def _cycles() -> pd.DataFrame:
         (1.75, 4, 0.0),
         (2.0, 3, math.nan),
     ]
-    return pd.DataFrame(rows, columns=["t", "leg", "lag"])
+    cycles = pd.DataFrame(rows, columns=["t", "leg", "lag"])
+    cycles["stance"] = 0.1
+    cycles.loc[1, "stance"] = math.nan
+    return cycles
 
 
 def test_cycle_order_of_hand_made_cycles():
@@ -78,6 +82,7 @@ def test_a_cycle_must_end_by_the_last_time():
 @pytest.mark.parametrize("period, n_legs", [(math.nan, 4), (0.0, 4), (-1.0, 4), (1.0, 1)])
 def test_no_cycles_without_a_period_or_a_pair(period, n_legs):
     co = cycle_order(_cycles(), n_legs, 0.5, 3.5, period, THIRDS, np.random.default_rng(0))
+    assert co.period is period
     assert co.start.size == co.order.size == co.threshold.size == 0
     assert co.lags.dtype.kind == "i" and co.ordered.dtype == bool
 
@@ -93,17 +98,19 @@ def test_null_quantile_over_all_or_some_lags():
     mixed = np.vstack([np.zeros((1, 3)), THIRDS[:1]])
     assert null_quantile(mixed, 3, rng) == pytest.approx(0.99, abs=1e-12)
     assert null_quantile(mixed, 3, rng, q=0.5) == pytest.approx(0.5, abs=1e-12)
+    # two of each draw's lags: R = 1 (first draw) and ½ (second, whichever two)
+    assert null_quantile(mixed, 2, rng, q=0.5) == pytest.approx(0.75, abs=1e-12)
 
 
 def test_initial_state_read_as_phases(monkeypatch):
     """Stroke x_PEP = 10 mm, x_AEP = 30 mm, D = ¼. Leg 1 in stance at the AEP: ψ = 0;
-    leg 2 in swing at −x_PEP (lift-off): ψ = D = ¼; leg 3 in stance midway (x = 10 mm):
-    ψ = ¼·(30 − 10)/40 = ⅛. Lags (ψ_i − ψ_i+1) mod 1: ¾ and ⅛."""
+    leg 2 in swing midway (x = 10 mm): ψ = ¼ + ¾·(10 + 10)/40 = ⅝; leg 3 in stance
+    midway: ψ = ¼·(30 − 10)/40 = ⅛. Lags (ψ_i − ψ_i+1) mod 1: ⅜ and ½."""
     calls = []
 
     def feet(rng, draws, n_legs, x_pep, x_aep, spacing):
         calls.append((draws, n_legs, x_pep, x_aep, spacing))
-        return np.array([[0.03, -0.01, 0.01]])
+        return np.array([[0.03, 0.01, 0.01]])
 
     class Rng:
         def integers(self, low, high, size):
@@ -113,7 +120,7 @@ def test_initial_state_read_as_phases(monkeypatch):
     monkeypatch.setattr(order_module, "sample_foot_positions_many", feet)
     geometry = StrokeGeometry(x_pep=0.01, x_aep=0.03, spacing=0.007, duty=0.25)
     lags = initial_state_lags(Rng(), 3, geometry, draws=1)  # type: ignore[arg-type]
-    assert lags.tolist() == [pytest.approx([0.75, 0.125], abs=1e-15)]
+    assert lags.tolist() == [pytest.approx([0.375, 0.5], abs=1e-15)]
     assert calls == [(1, 3, 0.01, 0.03, 0.007)]
 
 
@@ -178,12 +185,50 @@ def test_order_series_reads_the_cycle_of_each_sample():
     o = CycleOrder(
         1.0,
         np.array([0.5, 1.5, 2.5]),
-        np.array([1.0, 0.0, math.nan]),
-        np.array([3, 2, 1]),
+        np.array([1.0, 0.0, 0.5]),
+        np.array([3, 2, 2]),
         np.array([0.0, 0.5, math.nan]),
         np.array([True, False, False]),
     )
     got = order_series(o, np.array([0.0, 0.5, 1.49, 1.5 - 1e-12, 2.9, 3.5]))
-    assert np.array_equal(got, [math.nan, 1.0, 1.0, 0.0, math.nan, math.nan], equal_nan=True)
+    assert np.array_equal(got, [math.nan, 1.0, 1.0, 0.0, 0.5, math.nan], equal_nan=True)
+    # cycles of 0.5 s from 0.25 s: 0.5 s is in the first, 0.8 s in the second
+    half = _order([1.0, 0.0], [1, 0])
+    half = CycleOrder(
+        0.5, np.array([0.25, 0.75]), half.order, half.lags, half.threshold, half.ordered
+    )
+    assert order_series(half, np.array([0.5, 0.8, 1.3])).tolist()[:2] == [1.0, 0.0]
     empty = _order([], [])
     assert np.isnan(order_series(empty, np.array([0.0, 1.0]))).all()
+
+
+def test_cycle_order_scales_with_the_period():
+    """The same steps at half the times, cycles of 0.5 s from 0.25 s: the same R."""
+    cycles = _cycles()
+    cycles["t"] *= 0.5
+    co = cycle_order(cycles, 4, 0.25, 1.75, 0.5, THIRDS, np.random.default_rng(0))
+    assert co.start.tolist() == [0.25, 0.75, 1.25] and co.lags.tolist() == [3, 2, 1]
+    assert co.ordered.tolist() == [True, False, False]
+
+
+def test_two_legs_have_one_pair_and_an_order_equal_to_the_null_is_not_ordered():
+    """One pair: a cycle with its lag is defined (m = 1 ≥ max(½, 1)), R = 1. A null
+    whose every draw has lag 0 has R = 1 exactly, and so has a cycle at lag 0: R equal
+    to the 99 % quantile is not above it. Lag ¼ with a null of lag ¼ differs from 1 by
+    rounding only, so the exact case is the one at lag 0. The third cycle has no step:
+    m = 0, R undefined (and no 0/0 computed)."""
+    cycles = pd.DataFrame({"t": [0.0, 1.0], "leg": [1, 1], "lag": [0.0, 0.0]})
+    co = cycle_order(cycles, 2, 0.0, 3.0, 1.0, np.zeros((10, 1)), np.random.default_rng(0))
+    assert co.order[:2].tolist() == [1.0, 1.0] and math.isnan(co.order[2])
+    assert co.lags.tolist() == [1, 1, 0]
+    assert co.threshold[:2].tolist() == [1.0, 1.0] and math.isnan(co.threshold[2])
+    assert co.ordered.tolist() == [False, False, False]
+
+
+def test_steady_order_at_the_floor_counts_and_undefined_never_does():
+    """R all 0.9 in the window: the floor is 0.9 and a cycle at it reaches it (0).
+    R all 0 with one undefined cycle: the floor is 0, the undefined cycle is below it,
+    so no three in a row."""
+    assert steady_order_cycle(_order([0.9] * 4, [0] * 4, period=1.0), 0.0) == 0
+    zeros = _order([0.0, math.nan, 0.0, 0.0], [0] * 4, period=1.0)
+    assert steady_order_cycle(zeros, 0.0) is None
