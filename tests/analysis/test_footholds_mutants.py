@@ -87,6 +87,7 @@ def test_follow_error_against_the_leg_in_front_at_the_touchdown_sample():
     leg 2 is lifted: undefined."""
     td, foot_x, contact, t = _legs()
     got = follow_errors(td, foot_x, contact, t)
+    assert list(got.columns) == ["t", "leg", "foot_x", "front_leg", "front_in_contact", "error"]
     assert got.index.tolist() == [0, 1] and got["leg"].tolist() == [2, 3]
     assert got["front_leg"].tolist() == [1, 2]
     assert got["front_in_contact"].tolist() == [True, False]
