@@ -54,7 +54,8 @@ hydra:
                     speed_study,
                     optimize_gap_speed, sensitivity_morris, lost_legs_study,
                     lost_legs_gap_study, body_stiffness_study, slope_study,
-                    friction_study, sensitivity_sobol, n_legs_study, animal_search
+                    friction_study, sensitivity_sobol, n_legs_study, animal_search,
+                    flat_windows, steps_windows
                     (declared grids: use with -m)
 
       Most used parameters:
