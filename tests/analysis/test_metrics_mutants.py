@@ -1,0 +1,107 @@
+"""`centipede.analysis.metrics` beyond the scalars of `compute_metrics`: the lost-leg
+renumbering, the files `write_metrics` leaves, `has_metrics` (mutation campaign,
+docs/testing.md). Exact values: the inputs are hand-made tables of a few rows."""
+
+import copy
+import json
+
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+import pytest
+
+from analysis.synthetic_gait import _replace, truncated, wave_gait, write_run
+from centipede.analysis import compute_metrics, write_metrics
+from centipede.analysis.definitions import METRICS, SERIES
+from centipede.analysis.metrics import _renumbered, has_metrics
+
+
+def test_renumbered_keeps_the_working_legs_ranked_head_to_tail():
+    """Legs 1…4 with leg 2 lost: legs 1, 3, 4 become 1, 2, 3; the lost leg's events and
+    rows naming no leg of the robot (0, 5) are dropped; the leg numbers stay integers
+    (they are compared with and indexed by integer leg numbers downstream)."""
+    events = pd.DataFrame(
+        {"t": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6], "leg": [1, 2, 3, 4, 5, 0], "to": [0] * 6}
+    )
+    out = _renumbered(events, np.array([1, 3, 4]), 4)
+    expected = pd.DataFrame(
+        {"t": [0.1, 0.3, 0.4], "leg": np.array([1, 2, 3], dtype=np.int64), "to": [0] * 3},
+        index=[0, 2, 3],
+    )
+    pd.testing.assert_frame_equal(out, expected)
+
+
+def test_summary_rebuilt_from_the_manifest_keeps_its_status_and_reason(tmp_path):
+    """A run without summary.json gets the manifest's status and reason, and the series
+    file holds exactly the documented columns (no stored index column)."""
+    tables = truncated(wave_gait(n_ticks=401), 3.0)
+    manifest = {**tables.manifest, "reason": "joint speed over the limit at t = 3 s"}
+    run_dir = write_run(tables, tmp_path / "run")
+    (run_dir / "manifest.json").write_text(json.dumps(manifest))
+    (run_dir / "summary.json").unlink()
+    write_metrics(run_dir)
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["status"] == "diverged"
+    assert summary["reason"] == "joint speed over the limit at t = 3 s"
+    assert pq.read_schema(run_dir / "metrics.parquet").names == list(SERIES)
+
+
+def test_has_metrics_needs_every_metric():
+    full = {key: None for key in METRICS}
+    assert has_metrics(full)
+    assert not has_metrics({k: v for k, v in full.items() if k != list(METRICS)[-1]})
+    assert not has_metrics({})
+
+
+def _with_config(tables, change):
+    manifest = copy.deepcopy(tables.manifest)
+    change(manifest["config"])
+    return _replace(tables, manifest=manifest)
+
+
+@pytest.mark.parametrize(
+    ("duration", "record_dt", "complete"),
+    [
+        (8.25, 0.5, True),  # last sample (8 s) exactly half a step short: complete
+        (8.2, 0.5, True),  # 0.4 of a step short
+        (8.01, 0.01, False),  # a whole sample missing
+    ],
+)
+def test_a_recording_is_complete_within_half_a_record_step_of_the_duration(
+    duration, record_dt, complete
+):
+    """Sample times are float multiples of record_dt, so the last one may fall short of
+    the duration by rounding; half a step tells that from a missing sample. The 801
+    samples end at 8 s; binary durations and steps put 8 s exactly on the boundary."""
+    tables = _with_config(
+        wave_gait(n_ticks=801),
+        lambda c: c["sim"].update(duration=duration, record_dt=record_dt),
+    )
+    m, _ = compute_metrics(tables)
+    assert m["recording_complete"] is complete
+    assert any("the recording stops" in w for w in m["metric_warnings"]) is not complete
+
+
+def test_window_is_the_last_half_of_a_recording_that_starts_late():
+    """Samples from 1 s to 8 s: the window starts at 8 − ½·7 = 4.5 s (not 8 − ½·8)."""
+    tables = wave_gait(n_ticks=801)
+    tables = _replace(
+        tables,
+        legs=tables.legs[tables.legs["t"] >= 1.0],
+        body=tables.body[tables.body["t"] >= 1.0],
+        events=tables.events[tables.events["t"] >= 1.0],
+    )
+    m, _ = compute_metrics(tables)
+    assert m["window_start"] == 4.5 and m["window_end"] == 8.0
+
+
+def test_a_config_without_controller_section_leaves_order_undefined_not_an_error():
+    """x_pep and x_aep come from the controller section: without it the null of the
+    order has no stroke geometry, so order and convergence are undefined (said)."""
+    m, _ = compute_metrics(_with_config(wave_gait(n_ticks=801), lambda c: c.pop("controller")))
+    assert (
+        "order and convergence undefined: the config lacks x_pep, x_aep or the segment"
+        in m["metric_warnings"]
+    )
+    assert m["order_threshold"] is None and m["converged"] is None
+    assert m["wave_number_lags"] == pytest.approx(2.0, abs=1e-12)
