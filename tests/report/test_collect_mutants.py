@@ -185,3 +185,26 @@ def test_job_state_checks_the_recorded_tables_unless_told_not_to(tmp_path):
         "reason": "legs.parquet is missing (3 rows were recorded)",
     }
     assert job_state(d, verify=False) == {"status": "ok", "reason": None}
+
+
+def test_collect_passes_verify_to_every_job(tmp_path):
+    """A job whose summary records a table that is not there: corrupt when the tables
+    are checked (the default), ok in a progress count (``verify=False``)."""
+    sweep = tmp_path / "sweep"
+    _job(
+        sweep,
+        "0_x",
+        ["seed=0"],
+        {"status": "ok", "tables": {"legs": {"rows": 3, "sha256": "0" * 64}}},
+    )
+    assert collect(sweep)["status"].tolist() == ["corrupt"]
+    assert collect(sweep, verify=False)["status"].tolist() == ["ok"]
+
+
+def test_overrides_hydra_cannot_parse_keep_their_text_under_the_plain_key(tmp_path):
+    """An append ("+") override with an unclosed list: the key without its "+", the
+    value as written; a dict value keeps its whole text, "=" inside it included."""
+    assert parse_overrides(["+sim.note=[unclosed", 'controller.extra={tag: "a=b"}']) == {
+        "sim.note": "[unclosed",
+        "controller.extra": '{tag: "a=b"}',
+    }
