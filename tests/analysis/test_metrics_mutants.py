@@ -10,7 +10,7 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
-from analysis.synthetic_gait import _replace, truncated, wave_gait, write_run
+from analysis.synthetic_gait import _replace, standing, truncated, wave_gait, write_run
 from centipede.analysis import compute_metrics, write_metrics
 from centipede.analysis.definitions import METRICS, SERIES
 from centipede.analysis.metrics import _renumbered, has_metrics
@@ -105,3 +105,12 @@ def test_a_config_without_controller_section_leaves_order_undefined_not_an_error
     )
     assert m["order_threshold"] is None and m["converged"] is None
     assert m["wave_number_lags"] == pytest.approx(2.0, abs=1e-12)
+
+
+def test_a_robot_standing_still_has_no_step_and_undefined_step_metrics():
+    """Every leg in stance throughout: no touchdown, so no cycle; the means over no
+    cycles and no follow errors are undefined (None), not an error."""
+    m, _ = compute_metrics(standing(n_ticks=201))
+    assert m["n_step_cycles"] == 0 and m["legs_without_steps"] == list(range(1, 21))
+    assert m["duty_factor"] is None and m["step_period"] is None
+    assert m["follow_error_mean"] is None and m["follow_error_abs_mean"] is None

@@ -6,7 +6,10 @@ import json
 from pathlib import Path
 
 import pandas as pd
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from omegaconf import OmegaConf
 
+from centipede.design import design_jobs
 from centipede.report.multirun import (
     _scalars,
     collect,
@@ -208,3 +211,30 @@ def test_overrides_hydra_cannot_parse_keep_their_text_under_the_plain_key(tmp_pa
         "sim.note": "[unclosed",
         "controller.extra": '{tag: "a=b"}',
     }
+
+
+def test_a_design_sweep_expects_its_points_times_the_command_line(tmp_path):
+    """A design sweeper's multirun.yaml (its ``design`` resolved: the seed below is an
+    interpolation): the jobs are `design_jobs` of the design and the task overrides,
+    3 trajectories of 3 points × 2 seeds = 18."""
+    design = {
+        "method": "morris",
+        "trajectories": 3,
+        "seed": "${.trajectories}",
+        "levels": 4,
+        "parameters": {"controller.v_stance": [1.0, 2.0], "robot.leg_stiffness": [5.0, 10.0]},
+    }
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    OmegaConf.save(
+        {
+            "hydra": {
+                "sweeper": {"_target_": "centipede.design.DesignSweeper", "design": design},
+                "overrides": {"task": ["seed=0,1"]},
+            }
+        },
+        sweep / "multirun.yaml",
+    )
+    jobs = expected_jobs(sweep)
+    assert jobs == design_jobs({**design, "seed": 3}, ["seed=0,1"], OverridesParser.create())
+    assert jobs is not None and len(jobs) == 18
