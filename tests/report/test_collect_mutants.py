@@ -6,7 +6,10 @@ import json
 from pathlib import Path
 
 import pandas as pd
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from omegaconf import OmegaConf
 
+from centipede.design import design_jobs
 from centipede.report.multirun import (
     _scalars,
     collect,
@@ -185,3 +188,53 @@ def test_job_state_checks_the_recorded_tables_unless_told_not_to(tmp_path):
         "reason": "legs.parquet is missing (3 rows were recorded)",
     }
     assert job_state(d, verify=False) == {"status": "ok", "reason": None}
+
+
+def test_collect_passes_verify_to_every_job(tmp_path):
+    """A job whose summary records a table that is not there: corrupt when the tables
+    are checked (the default), ok in a progress count (``verify=False``)."""
+    sweep = tmp_path / "sweep"
+    _job(
+        sweep,
+        "0_x",
+        ["seed=0"],
+        {"status": "ok", "tables": {"legs": {"rows": 3, "sha256": "0" * 64}}},
+    )
+    assert collect(sweep)["status"].tolist() == ["corrupt"]
+    assert collect(sweep, verify=False)["status"].tolist() == ["ok"]
+
+
+def test_overrides_hydra_cannot_parse_keep_their_text_under_the_plain_key(tmp_path):
+    """An append ("+") override with an unclosed list: the key without its "+", the
+    value as written; a dict value keeps its whole text, "=" inside it included."""
+    assert parse_overrides(["+sim.note=[unclosed", 'controller.extra={tag: "a=b"}']) == {
+        "sim.note": "[unclosed",
+        "controller.extra": '{tag: "a=b"}',
+    }
+
+
+def test_a_design_sweep_expects_its_points_times_the_command_line(tmp_path):
+    """A design sweeper's multirun.yaml (its ``design`` resolved: the seed below is an
+    interpolation): the jobs are `design_jobs` of the design and the task overrides,
+    3 trajectories of 3 points × 2 seeds = 18."""
+    design = {
+        "method": "morris",
+        "trajectories": 3,
+        "seed": "${.trajectories}",
+        "levels": 4,
+        "parameters": {"controller.v_stance": [1.0, 2.0], "robot.leg_stiffness": [5.0, 10.0]},
+    }
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    OmegaConf.save(
+        {
+            "hydra": {
+                "sweeper": {"_target_": "centipede.design.DesignSweeper", "design": design},
+                "overrides": {"task": ["seed=0,1"]},
+            }
+        },
+        sweep / "multirun.yaml",
+    )
+    jobs = expected_jobs(sweep)
+    assert jobs == design_jobs({**design, "seed": 3}, ["seed=0,1"], OverridesParser.create())
+    assert jobs is not None and len(jobs) == 18
