@@ -273,7 +273,7 @@ class MujocoConfig:
     #: Where MuJoCo's kinematic tree is rooted: "head" (the chain as drawn, the tree the
     #: scenario suite was validated with) or "middle" (the middle segment: the same
     #: mechanism with half-length branches, so a sparser mass matrix: the walking loop
-    #: 1.15× faster at 20 legs, 1.3× at 41, 2.3× at 100). Both integrate the same
+    #: 1.3–1.4× faster at 41 legs, 2.3–2.6× at 100, no faster at 20). Both integrate the same
     #: equations of motion, but a first-order step is linear in its own coordinates, so
     #: they differ by the order of the integration error — enough to flip 8 of the 37
     #: seed-specific MuJoCo scenario tests, so "middle" is not the default
