@@ -120,7 +120,7 @@ def write_sensitivity_report(sweep_dir: Path, metrics: list[str] | None = None) 
 <a href="point_means.csv">point_means.csv</a> (each point's metrics, its seeds
 averaged) · <a href="../report/index.html">the grid's report</a></p>
 <h2>Metrics left out</h2>
-{warnings_list([f"{m}: {why}" for m, why in skipped.items()])}
+{warnings_list(list(skipped.values()))}
 <h2>Parameters and ranges (SI)</h2>
 {
         table(

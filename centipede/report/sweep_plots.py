@@ -125,8 +125,8 @@ def plot_conditions(
 ) -> Path:
     """Each metric per condition: ``x_param`` on the x axis (None: all jobs in one
     group), one series per combination of ``by``; per condition the mean with its 95 %
-    t interval (numbers) or the success rate with its Wilson interval (yes/no), and
-    every job as a faint dot."""
+    t interval (numbers; from 0 for a metric that is never negative) or the success
+    rate with its Wilson interval (yes/no), and every job as a faint dot."""
     ok = df[df["status"] == "ok"]
     cols = min(3, len(metrics))
     nrows = math.ceil(len(metrics) / cols)
@@ -141,6 +141,10 @@ def plot_conditions(
     step = float(np.min(np.diff(values))) if numeric and len(values) > 1 else 1.0
     for ax, metric in zip(axes, metrics):
         outcome = is_outcome(ok[metric])
+        # a metric no job ever has below 0 (a time, a speed, a count) cannot have a mean
+        # below 0: a t interval of two jobs that reaches below is drawn from 0
+        recorded = pd.to_numeric(ok[metric].astype("float64"), errors="coerce")
+        floor = 0.0 if (recorded.dropna() >= 0).all() else -np.inf
         for s, (label, part) in enumerate(series):
             xs, centres, lows, highs = [], [], [], []
             for i, v in enumerate(values):
@@ -154,7 +158,7 @@ def plot_conditions(
                 x = (float(v) if numeric else i) + offset
                 xs.append(x)
                 centres.append(st["centre"])
-                lows.append(st["low"])
+                lows.append(max(st["low"], floor))
                 highs.append(st["high"])
                 dots = pd.to_numeric(jobs[metric].astype("float64"), errors="coerce")
                 jitter = (np.arange(len(dots)) - (len(dots) - 1) / 2) * width * step * 0.08

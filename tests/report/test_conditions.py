@@ -173,3 +173,34 @@ def test_multirun_report_has_the_convergence_and_validity_table(tmp_path):
     assert "Fisher" in section and "bootstrap" in section
     assert 'data-key="physically_valid"' in section
     assert 'data-key="convergence_time"' in section
+
+
+def test_interval_of_a_never_negative_metric_is_drawn_from_zero(tmp_path):
+    """Two jobs at 0.5 and 3.5 s: the 95 % t interval of their mean, 2 ± 19 s, reaches
+    −17 s, a time no run can take; it is drawn from 0 (its upper end unchanged). A
+    metric that does go negative keeps its whole interval."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from centipede.report import sweep_plots
+
+    drawn = []
+    original = matplotlib.axes.Axes.errorbar
+
+    def spy(self, x, y, yerr=None, **kwargs):
+        drawn.append((np.asarray(y, float), np.asarray(yerr, float)))
+        return original(self, x, y, yerr=yerr, **kwargs)
+
+    df = pd.DataFrame(
+        {"status": ["ok", "ok"], "w": [1, 1], "time": [0.5, 3.5], "shift": [-0.5, 3.5]}
+    )
+    matplotlib.axes.Axes.errorbar = spy
+    try:
+        sweep_plots.plot_conditions(df, "w", [], ["time", "shift"], tmp_path / "c.png")
+    finally:
+        matplotlib.axes.Axes.errorbar = original
+    (c_time, e_time), (c_shift, e_shift) = drawn
+    half = 12.706 * 1.5  # t(0.975, 1 d.f.) × standard error (s / √2 = 1.5 s)
+    assert c_time[0] == pytest.approx(2.0) and e_time[0, 0] == pytest.approx(2.0)
+    assert e_time[1, 0] == pytest.approx(half, rel=1e-3)
+    assert e_shift[0, 0] == pytest.approx(e_shift[1, 0]) == pytest.approx(12.706 * 2.0, rel=1e-3)
