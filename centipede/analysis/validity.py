@@ -29,7 +29,8 @@ docs/analysis.md, "Physical validity"):
   cycles) below `STALL_FRACTION` (¼) of the kinematic speed V_stance·L̄ (a stance foot
   fixed while its leg turns at V_stance: 40 mm/s by Table 1; flat runs walk at
   46–51 mm/s over any such window on either engine, 1.15–1.3 V_stance·L̄). Valid: no
-  stalled sample;
+  stalled sample. Without V_stance or L̄ in the config the stall is not judged (None,
+  and so is ``physically_valid``);
 - **edge chatter**: a B1/B2 alternation is a pair of consecutive transitions of one leg,
   one by B1 (contact lost) and one by B2 (contact gained), less than `CHATTER_INTERVAL`
   (20 ms, a fifth of the shortest stance of the flat gait, ≈ 0.1 s) apart: the foot
@@ -181,7 +182,7 @@ def validity_metrics(s: ValiditySignals, t_from: float, t_to: float) -> dict[str
     """The criteria over the samples in [t_from, t_to] (the keys of `VALIDITY_KEYS`;
     see the module for each threshold). ``validity_failures`` lists the criteria that
     fail; ``physically_valid`` is None when a criterion cannot be judged (no samples,
-    no masses)."""
+    no masses, no reference speed)."""
     inside = (s.t >= t_from) & (s.t <= t_to)
     if not inside.any():
         out: dict[str, Any] = dict.fromkeys(VALIDITY_KEYS)
@@ -195,6 +196,9 @@ def validity_metrics(s: ValiditySignals, t_from: float, t_to: float) -> dict[str
     both = contact[1:] & contact[:-1]
     speeds = np.abs(np.diff(foot_x, axis=0))[both] / s.dt
     window_speed = speed_series(s.t, s.centroid, STALL_WINDOW)[inside]
+    # Without a reference speed (a config with no controller section) a stall cannot be
+    # judged: NaN compares False, which would pass every run as "never stalled".
+    judge_stall = math.isfinite(s.v_ref)
     stalled = window_speed < STALL_FRACTION * s.v_ref
     stall_spells = [b - a for a, b in runs(stalled)]
     chatter = chatter_times(s.events, contact.shape[1], t_from, t_to)
@@ -209,8 +213,8 @@ def validity_metrics(s: ValiditySignals, t_from: float, t_to: float) -> dict[str
         "slide_per_stance_max": _num(float(slides.max())) if slides.size else None,
         "slipping_stance_fraction": _num(slipping),
         "stance_foot_speed_p95": _num(float(np.quantile(speeds, 0.95))) if speeds.size else None,
-        "stall_time": int(stalled.sum()) * s.dt,
-        "stall_longest": max(stall_spells, default=0) * s.dt,
+        "stall_time": int(stalled.sum()) * s.dt if judge_stall else None,
+        "stall_longest": max(stall_spells, default=0) * s.dt if judge_stall else None,
         "chatter_burst_max": burst,
         "chatter_alternations": sum(t.size for t in chatter),
     }
@@ -218,7 +222,7 @@ def validity_metrics(s: ValiditySignals, t_from: float, t_to: float) -> dict[str
         "airborne": out["airborne_longest"] <= AIRBORNE_MAX,
         "peak_leg_load": peak <= LOAD_MAX if math.isfinite(peak) else None,
         "stance_slip": slipping <= SLIP_FRACTION_MAX if math.isfinite(slipping) else True,
-        "stall": out["stall_longest"] == 0,
+        "stall": out["stall_longest"] == 0 if judge_stall else None,
         "edge_chatter": burst <= CHATTER_BURST_MAX,
     }
     failures = [name for name, ok in checks.items() if ok is False]

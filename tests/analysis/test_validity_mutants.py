@@ -132,6 +132,20 @@ def test_without_masses_validity_is_undefined_but_failures_are_listed():
     assert m["validity_failures"] == ["airborne", "stance_slip"]
 
 
+def test_without_a_reference_speed_the_stall_is_not_judged():
+    """A config without a controller section has no V_stance·L̄ (NaN). A standing body
+    must not then pass as "never stalled" (NaN compares False): the stall keys are
+    undefined, and a stretch that passes everything else is not judged valid."""
+    clean = {"foot_force": np.ones((10, 2)), "contact": np.zeros((10, 2), bool)}
+    standing = validity_metrics(
+        _signals(**clean, centroid=np.full(10, 0.3), v_ref=math.nan), 0.0, T[-1]
+    )
+    assert standing["stall_time"] is None and standing["stall_longest"] is None
+    assert standing["physically_valid"] is None and standing["validity_failures"] == []
+    judged = validity_metrics(_signals(**clean, centroid=np.full(10, 0.3)), 0.0, T[-1])
+    assert judged["physically_valid"] is False and judged["validity_failures"] == ["stall"]
+
+
 def test_an_empty_stretch_has_every_key_undefined():
     m = validity_metrics(_signals(), 0.2, 0.3)
     assert m == {**dict.fromkeys(VALIDITY_KEYS), "validity_failures": []}
