@@ -225,7 +225,9 @@ def test_a_config_without_the_stroke_leaves_order_undefined():
         "order and convergence undefined: the config lacks x_pep, x_aep or the segment",
         "convergence undefined: no body cycle of the analysis window has enough "
         "neighbour lags to judge its order",
+        "physical validity undefined: the config lacks masses or speeds",
     ]
+    assert m["physically_valid"] is None and m["stall_time"] is None
     assert m["order_cycles"] == 0 and m["order_threshold"] is None
     assert m["converged"] is None and m["order_parameter_mean"] is None
     assert series["order_parameter"].isna().all()
