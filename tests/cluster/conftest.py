@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import socket
 import subprocess
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -53,6 +54,27 @@ class Cluster:
         ).stdout
 
 
+def _free_ports(first: int, count: int = 4, tries: int = 100) -> int:
+    """The lowest base ≥ ``first`` (in steps of 10) whose ``count`` consecutive ports
+    on 127.0.0.1 can all be bound now. A fixed base made a second test run on the same
+    machine, or the daemons of an aborted one still holding their ports, fail to start
+    with a bind error in a daemon's log; a busy block is now skipped instead. (Another
+    process can still take a port between this check and the daemon's bind: the start
+    then fails, naming the log.)"""
+    for base in range(first, first + 10 * tries, 10):
+        probes = [socket.socket(socket.AF_INET, socket.SOCK_STREAM) for _ in range(count)]
+        try:
+            for offset, probe in enumerate(probes):
+                probe.bind(("127.0.0.1", base + offset))
+            return base
+        except OSError:
+            continue
+        finally:
+            for probe in probes:
+                probe.close()
+    raise RuntimeError(f"no {count} free consecutive ports in [{first}, {first + 10 * tries})")
+
+
 def _missing_tools() -> list[str]:
     path = os.environ.get("PATH", "") + os.pathsep + "/usr/sbin" + os.pathsep + "/sbin"
     return [t for t in TOOLS if shutil.which(t, path=path) is None]
@@ -67,9 +89,10 @@ def slurm_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Cluster]
             "Debian: apt-get install slurm-wlm slurmdbd munge mariadb-server"
         )
     # One cluster per pytest-xdist worker, each on its own ports (slurmctld, slurmd,
-    # slurmdbd, MariaDB: four consecutive ones).
+    # slurmdbd, MariaDB: four consecutive ones), searched from a block of its own so
+    # that two workers never probe the same ports.
     worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
-    port = 16817 + 10 * int(worker.removeprefix("gw") or 0)
+    port = _free_ports(16817 + 1000 * int(worker.removeprefix("gw") or 0))
     cluster_dir = tmp_path_factory.mktemp("slurm")
     env = dict(os.environ, LOCAL_SLURM_PORT=str(port))
     started = subprocess.run(
