@@ -255,7 +255,12 @@ def collect(sweep_dir: Path, verify: bool = True) -> pd.DataFrame:
 
 
 def swept_parameters(df: pd.DataFrame) -> list[str]:
-    """The override keys that take more than one value across the jobs."""
+    """The override keys that take more than one value across the jobs.
+
+    A job that lacks a key (it ran at its config's default) counts as a value of its
+    own, shown as missing: an override key names no config path for a group choice
+    (``terrain=gaps``), so the table cannot tell in general whether that default equals
+    the value the other jobs set. A key set by some jobs only is therefore swept."""
     return [
         p for p in df.attrs.get("parameters", []) if df[p].map(value_key).nunique(dropna=True) > 1
     ]

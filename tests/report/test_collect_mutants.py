@@ -176,6 +176,16 @@ def test_a_table_without_parameters_has_none_swept():
     assert swept_parameters(pd.DataFrame({"seed": [0, 1]})) == []
 
 
+def test_a_key_set_by_some_jobs_only_is_swept():
+    """The jobs without the key ran at their config's default, which the table cannot
+    compare with the value the others set: two conditions (see `swept_parameters`)."""
+    df = pd.DataFrame({"seed": [0, 0], "terrain.width": [0.008, None]})
+    df.attrs["parameters"] = ["seed", "terrain.width"]
+    assert swept_parameters(df) == ["terrain.width"]
+    df.loc[1, "terrain.width"] = 0.008
+    assert swept_parameters(df) == []
+
+
 def test_job_state_checks_the_recorded_tables_unless_told_not_to(tmp_path):
     d = _job(
         tmp_path,
