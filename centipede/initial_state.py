@@ -14,15 +14,21 @@ neighbouring legs do not cross" (MODEL.md §8). Decisions where the paper is sil
   natural angle puts the foot at x_L: θ = −asin(x_L / l);
 - the body is straight and level, lowered until its lowest foot is ``clearance`` above
   the ground, then left to settle (`centipede.simulation`).
+
+The predetermined gait (`centipede.baseline`) starts instead in the pose its clock
+commands at t = 0, the head a uniform random fraction of a cycle in
+(`clock_initial_state`): phases, natural angles and lengths are then those its first
+control step commands, with no jump (the baseline module says why).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from centipede.config import ControllerConfig, RobotConfig
+from centipede.baseline import clock_command, clock_cycle
+from centipede.config import BaselineConfig, ControllerConfig, RobotConfig
 from centipede.controller import Phase, stance_length
 from centipede.kinematics import JointCoordinates
 from terrains.model import Terrain
@@ -39,12 +45,15 @@ _GRID = 4097
 
 @dataclass(frozen=True)
 class InitialState:
-    """phase (n,), x_l (n,) m, natural_length (n,) m, pose: joint positions (SI)."""
+    """phase (n,), x_l (n,) m, natural_length (n,) m, pose: joint positions (SI);
+    ``clock_start``: the predetermined gait's head cycle at t = 0 (cycles in [0, 1)),
+    None for the reflex law, which has no clock."""
 
     phase: np.ndarray
     x_l: np.ndarray
     natural_length: np.ndarray
     pose: JointCoordinates
+    clock_start: float | None = None
 
 
 def sample_foot_positions(
@@ -134,6 +143,45 @@ def random_initial_state(
     length = np.where(phase == Phase.STANCE, stance_length(ctrl, x_l), ctrl.l_bar)
     length = np.clip(length, robot.leg_length_min, robot.leg_length_max)
     hip = -np.arcsin(x_l / length)
+    return _standing(robot, terrain, clearance, phase, x_l, length, hip)
+
+
+def clock_initial_state(
+    robot: RobotConfig,
+    ctrl: BaselineConfig,
+    terrain: Terrain,
+    rng: np.random.Generator,
+    clearance: float,
+) -> InitialState:
+    """The pose the predetermined gait's clock commands at t = 0, the head a uniform
+    random fraction of its cycle in (drawn from ``rng``): each leg's phase, natural
+    angle and natural length are the clock's, its foot where that angle and length put
+    it (x_L = −l·sin θ), and the body placed as for the random state."""
+    start = float(rng.uniform(0.0, 1.0))
+    clock = clock_command(
+        ctrl,
+        clock_cycle(ctrl, robot.n_legs, 0.0, start),
+        (robot.leg_length_min, robot.leg_length_max),
+    )
+    phase = np.where(clock.stance, Phase.STANCE, Phase.SWING).astype(np.int8)
+    x_l = -clock.length * np.sin(clock.angle)
+    state = _standing(robot, terrain, clearance, phase, x_l, clock.length, clock.angle)
+    return replace(state, clock_start=start)
+
+
+def _standing(
+    robot: RobotConfig,
+    terrain: Terrain,
+    clearance: float,
+    phase: np.ndarray,
+    x_l: np.ndarray,
+    length: np.ndarray,
+    hip: np.ndarray,
+) -> InitialState:
+    """Legs at ``hip`` (rad) and ``length`` (m), feet at ``x_L`` (m) from their bases, on
+    a straight, level body whose lowest foot is ``clearance`` (m) above the ground."""
+    n = robot.n_legs
+    seg = robot.t_to_c + robot.c_to_t
     # straight, level body with T_1 at x = 0: C_i at x = −t_to_c − (i−1)·seg
     x_c = -robot.t_to_c - seg * np.arange(n)
     depth = np.sqrt(length**2 - x_l**2)  # foot centre below C_i

@@ -50,7 +50,7 @@ from centipede.config import (
 from centipede.controller import RULES, ControlOutput, Phase, ReflexController, SensorSnapshot
 from centipede.divergence import divergence_reason
 from centipede.engine import Engine, UnstableStepError, make_world
-from centipede.initial_state import InitialState, random_initial_state
+from centipede.initial_state import InitialState, clock_initial_state, random_initial_state
 from centipede.kinematics import BodyPose
 from centipede.leg_loss import LostLegs
 from centipede.manifest import UNITS, git_commit, host, now_iso, package_versions, write_json
@@ -69,18 +69,36 @@ _BATCH_SAMPLES = 100
 _REPO = Path(__file__).resolve().parents[1]
 
 
-def make_controller(
-    cfg: RunConfig, initial_phase: np.ndarray
-) -> ReflexController | PredeterminedGait:
-    """The control law the config names: a clock-driven baseline, or the reflex law
-    (with whatever mechanisms its config leaves on), with ``robot.lost_legs`` lost."""
+def make_controller(cfg: RunConfig, init: InitialState) -> ReflexController | PredeterminedGait:
+    """The control law the config names, starting from ``init``: a clock-driven
+    baseline at the initial state's clock, or the reflex law (with whatever mechanisms
+    its config leaves on) in its phases, with ``robot.lost_legs`` lost."""
     r = cfg.robot
     lost = LostLegs(r.n_legs, [leg - 1 for leg in r.lost_legs], cfg.controller.lost_front_neighbour)
     if isinstance(cfg.controller, BaselineConfig):
-        return PredeterminedGait(cfg.controller, r.n_legs, r.leg_length_min, r.leg_length_max, lost)
+        return PredeterminedGait(
+            cfg.controller,
+            r.n_legs,
+            r.leg_length_min,
+            r.leg_length_max,
+            lost,
+            start=init.clock_start or 0.0,
+        )
     return ReflexController(
-        cfg.controller, r.n_legs, r.leg_length_min, r.leg_length_max, initial_phase, lost
+        cfg.controller, r.n_legs, r.leg_length_min, r.leg_length_max, init.phase, lost
     )
+
+
+def initial_state(cfg: RunConfig, terrain: Terrain, rng: np.random.Generator) -> InitialState:
+    """The run's initial state, drawn from ``rng`` (the run's seed): the paper's random
+    state for the reflex law, the clock's own pose for the predetermined gait
+    (`centipede.baseline` says why), with ``robot.lost_legs`` retracted."""
+    clearance = cfg.sim.initial_clearance
+    if isinstance(cfg.controller, BaselineConfig):
+        state = clock_initial_state(cfg.robot, cfg.controller, terrain, rng, clearance)
+    else:
+        state = random_initial_state(cfg.robot, cfg.controller, terrain, rng, clearance)
+    return without_lost_legs(state, cfg.robot)
 
 
 def without_lost_legs(init: InitialState, robot: RobotConfig) -> InitialState:
@@ -160,12 +178,7 @@ def _run_claimed(cfg: RunConfig, out_dir: Path) -> dict[str, Any]:
     world = None
     try:
         rng = np.random.default_rng(cfg.seed)
-        init = without_lost_legs(
-            random_initial_state(
-                cfg.robot, cfg.controller, terrain, rng, cfg.sim.initial_clearance
-            ),
-            cfg.robot,
-        )
+        init = initial_state(cfg, terrain, rng)
         world = make_world(cfg, terrain, out_dir)
         for leg in cfg.robot.lost_legs:
             world.lose_leg(leg - 1)
@@ -313,7 +326,7 @@ class Simulation:
         #: the controller's first step, the initial state's lengths and no rotation.
         self.cmd_angular_velocity = np.zeros(cfg.robot.n_legs)
         self.cmd_length = init.natural_length.astype(float).copy()
-        self.controller = make_controller(cfg, init.phase)
+        self.controller = make_controller(cfg, init)
         self.terrain = terrain
         self.schedule = EventSchedule(terrain.events)
         #: Wait flags X of the last control step (which legs rest, for the terrain).
