@@ -6,10 +6,12 @@ why it stopped. Thresholds come from the config (SI).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from centipede.config import RobotConfig, SimConfig
-from centipede.engine import ContactReading
+from centipede.engine import ContactReading, DeepestContact
 from centipede.kinematics import BodyPose, JointCoordinates
 
 _ROLES = ("root", "pitch", "hip", "leg")
@@ -96,8 +98,11 @@ def divergence_reason(
     contacts: ContactReading,
     robot: RobotConfig,
     sim: SimConfig,
+    locate: Callable[[], DeepestContact | None] | None = None,
 ) -> str | None:
-    """None while the state is physical, else a sentence saying what went wrong."""
+    """None while the state is physical, else a sentence saying what went wrong.
+    ``locate`` (the engine's `deepest_contact`) is asked where a penetration is, only
+    when that is the reason, so the sentence says which point and which piece."""
     if _physical(q, qd, pose, contacts, robot, sim):
         return None
     for label, coords in (("position", q), ("velocity", qd)):
@@ -110,9 +115,11 @@ def divergence_reason(
     if clamped:
         return clamped
     if contacts.max_penetration > sim.max_penetration:
+        where = locate() if locate is not None else None
         return (
             f"a robot point is {contacts.max_penetration:.3g} m deep in the ground "
-            f"(limit sim.max_penetration = {sim.max_penetration:.3g} m)"
+            + (f"{where.describe()} " if where is not None else "")
+            + f"(limit sim.max_penetration = {sim.max_penetration:.3g} m)"
         )
     flipped = np.flatnonzero(np.abs(pose.psi) > np.pi / 2)
     if flipped.size:

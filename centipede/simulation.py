@@ -436,7 +436,7 @@ class Simulation:
         self._leg_losses(t)
         contacts = world.contacts(pose)
         reason = world.engine_warning() or divergence_reason(
-            q, qd, pose, contacts, cfg.robot, cfg.sim
+            q, qd, pose, contacts, cfg.robot, cfg.sim, world.deepest_contact
         )
         snapshot = SensorSnapshot(
             x_l=pose.x_l, normal_force=contacts.foot, r_c=pose.r_c, r_l=pose.r_l, t=t

@@ -9,7 +9,7 @@ from conftest import run_cli
 
 from centipede.config import RobotConfig, SimConfig
 from centipede.divergence import divergence_reason
-from centipede.engine import ContactReading
+from centipede.engine import ContactReading, DeepestContact
 from centipede.kinematics import JointCoordinates, forward_kinematics
 
 ROBOT = RobotConfig(n_legs=4)
@@ -55,6 +55,30 @@ def test_each_check_names_what_and_where():
     assert divergence_reason(q, qd, pose, c, ROBOT, SIM).startswith("segment 3 is upside down")
     q, qd, pose, c = _state(leg=np.array([8e-3, 8e-3, 8e-3, 0.05]))
     assert divergence_reason(q, qd, pose, c, ROBOT, SIM).startswith("leg 4 has length")
+
+
+def test_a_penetration_names_the_point_and_piece_the_engine_locates():
+    """The engine is asked where the deepest point is only when the penetration is
+    the reason (not on a healthy step, nor when another check fails first)."""
+    asked = []
+
+    def locate():
+        asked.append(1)
+        return DeepestContact(point="L_7", piece="block_2", x=0.0912, z=0.00048, depth=4.9e-4)
+
+    q, qd, pose, c = _state()
+    assert divergence_reason(q, qd, pose, c, ROBOT, SIM, locate) is None
+    deep = ContactReading(foot=c.foot, body=c.body, max_penetration=4.9e-4)
+    assert divergence_reason(q, qd, pose, deep, ROBOT, SIM, locate) == (
+        "a robot point is 0.00049 m deep in the ground at L_7 in piece 'block_2' "
+        "(x = 0.09120 m, z = 0.000480 m) (limit sim.max_penetration = 0.0003 m)"
+    )
+    nan_q, *_ = _state(hip=np.array([0.0, np.nan, 0.0, 0.0]))
+    assert divergence_reason(nan_q, qd, pose, deep, ROBOT, SIM, locate).startswith("non-finite")
+    assert len(asked) == 1
+    assert divergence_reason(q, qd, pose, deep, ROBOT, SIM, lambda: None) == (
+        "a robot point is 0.00049 m deep in the ground (limit sim.max_penetration = 0.0003 m)"
+    )
 
 
 @pytest.mark.parametrize(

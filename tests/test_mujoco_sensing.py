@@ -91,6 +91,25 @@ def test_stiffness_and_damping_of_every_degree_of_freedom():
     np.testing.assert_array_equal(c, [0.0, 0.0, 0.0, *per_segment_c * (N - 1), *per_segment_c[:2]])
 
 
+def test_the_deepest_contact_is_named_with_its_piece_and_place():
+    """`standing` sinks each foot 2 µm deeper than the one in front, so the deepest is
+    L_4, on the piece "right"; its depth is the reading's penetration, and the contact
+    point (MuJoCo's: half-way through the overlap) lies under foot 4's centre (x within
+    1 µm) at z = −depth/2 (to 1 µm)."""
+    w = world()
+    w.set_pose(standing())
+    w.advance(1)
+    reading = w.contacts(w.pose())
+    deepest = w.deepest_contact()
+    assert (deepest.point, deepest.piece) == ("L_4", "right")
+    assert deepest.depth == reading.max_penetration
+    assert deepest.x == pytest.approx(w.pose().r_l[3, 0], abs=1e-6)
+    assert deepest.z == pytest.approx(-deepest.depth / 2, abs=1e-6)
+    w.set_pose(standing(sink=-1e-3))
+    w.advance(1)
+    assert w.deepest_contact() is None
+
+
 def test_contacts_read_each_foot_s_own_sensor_and_the_deepest_penetration():
     """The robot set down with its feet 10–16 µm into the ground (`standing`): each
     foot's sensor is the normal force of its own contacts (MuJoCo's contact list), the

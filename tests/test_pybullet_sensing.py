@@ -98,6 +98,28 @@ def test_contacts_read_each_foot_s_own_contacts_and_the_deepest_penetration(worl
     assert world.engine_warning() is None
 
 
+def test_the_deepest_contact_is_named_with_its_piece_and_place(world):
+    """`standing` sinks each foot 2 µm deeper than the one in front, so the deepest is
+    L_4, on the piece "right"; its depth is the reading's penetration, and the contact
+    point lies under foot 4's centre (x within 1 µm) at the ground's top (z = −depth to
+    1 µm: Bullet's point on the robot is the sphere's lowest point)."""
+    world.set_pose(standing())
+    world.step(standing().hip, standing().leg)
+    reading = world.contacts(world.pose())
+    deepest = world.deepest_contact()
+    assert (deepest.point, deepest.piece) == ("L_4", "right")
+    assert deepest.depth == pytest.approx(reading.max_penetration, rel=1e-12)
+    assert deepest.x == pytest.approx(world.pose().r_l[3, 0], abs=1e-6)
+    assert deepest.z == pytest.approx(-deepest.depth, abs=1e-6)
+    assert "at L_4 in piece 'right' (x = " in deepest.describe()
+
+
+def test_no_contact_has_no_deepest_contact(world):
+    world.set_pose(standing(sink=-1e-3))
+    world.step(standing().hip, standing().leg)
+    assert world.deepest_contact() is None
+
+
 def test_no_contact_reads_zero_everywhere(world):
     world.set_pose(standing(sink=-0.01))
     world.step(standing().hip, standing().leg)

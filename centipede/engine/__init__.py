@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from centipede.config import MujocoConfig, PybulletConfig, RunConfig
-from centipede.engine.interface import ContactReading, Engine, UnstableStepError
+from centipede.engine.interface import ContactReading, DeepestContact, Engine, UnstableStepError
 from terrains.model import Terrain
 
 
@@ -28,4 +28,4 @@ def make_world(cfg: RunConfig, terrain: Terrain, out_dir: Path) -> Engine:
     raise TypeError(f"unknown engine config {type(cfg.engine).__name__}")
 
 
-__all__ = ["ContactReading", "Engine", "UnstableStepError", "make_world"]
+__all__ = ["ContactReading", "DeepestContact", "Engine", "UnstableStepError", "make_world"]

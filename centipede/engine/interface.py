@@ -42,6 +42,24 @@ class ContactReading:
     max_penetration: float
 
 
+@dataclass(frozen=True)
+class DeepestContact:
+    """Where the robot is deepest in the ground after the last step, for the reason of
+    a diverged run: the robot's collision point (``L_i`` a foot; ``T_i`` / ``C_i`` a body
+    point on MuJoCo; ``segment i`` on PyBullet, whose collision body is a whole
+    segment), the ground piece it is in, the contact point's x and z (m, the ground's
+    frame) and its depth (m, ≥ 0)."""
+
+    point: str
+    piece: str
+    x: float
+    z: float
+    depth: float
+
+    def describe(self) -> str:
+        return f"at {self.point} in piece '{self.piece}' (x = {self.x:.5f} m, z = {self.z:.6f} m)"
+
+
 class Engine(Protocol):
     """One simulated world (terrain and robot) in one engine instance."""
 
@@ -80,6 +98,10 @@ class Engine(Protocol):
 
     def contacts(self, pose: BodyPose) -> ContactReading:
         """Normal forces of the robot's contacts with the ground after the last step."""
+
+    def deepest_contact(self) -> DeepestContact | None:
+        """The deepest robot–ground contact after the last step; None without contact.
+        Asked only when a run diverges by penetration (it is not on the hot path)."""
 
     def engine_warning(self) -> str | None:
         """A sentence if the engine itself reported a numerical failure since the last

@@ -77,7 +77,7 @@ import mujoco
 import numpy as np
 
 from centipede.config import MujocoConfig, RobotConfig, SimConfig, as_dict
-from centipede.engine.interface import ContactReading, UnstableStepError
+from centipede.engine.interface import ContactReading, DeepestContact, UnstableStepError
 from centipede.engine.robot_model import (
     GROUND_HALF_WIDTH,
     foot_point,
@@ -495,6 +495,25 @@ class MujocoWorld:
             foot=sensed[self._foot_sensors],
             body=sensed[self._body_sensors],
             max_penetration=deepest,
+        )
+
+    def deepest_contact(self) -> DeepestContact | None:
+        d, m = self.data, self.model
+        pieces = {g: name for name, g in self._ground.items()}
+        pair = np.stack((d.contact.geom1[: d.ncon], d.contact.geom2[: d.ncon]), axis=1)
+        grounded = np.flatnonzero(np.isin(pair, list(pieces)).any(axis=1))
+        if not grounded.size:
+            return None
+        k = int(grounded[np.argmin(d.contact.dist[grounded])])
+        g1, g2 = (int(g) for g in pair[k])
+        ground, robot = (g1, g2) if g1 in pieces else (g2, g1)
+        x, _, z = d.contact.pos[k]
+        return DeepestContact(
+            point=mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, robot),
+            piece=pieces[ground],
+            x=float(x),
+            z=float(z),
+            depth=max(0.0, -float(d.contact.dist[k])),
         )
 
     def engine_warning(self) -> str | None:

@@ -50,7 +50,7 @@ import pybullet
 
 from centipede.actuators import LegActuators
 from centipede.config import PybulletConfig, RobotConfig, SimConfig
-from centipede.engine.interface import ContactReading, UnstableStepError
+from centipede.engine.interface import ContactReading, DeepestContact, UnstableStepError
 from centipede.engine.robot_model import GROUND_HALF_WIDTH, pitch_constants
 from centipede.engine.urdf import robot_urdf
 from centipede.kinematics import BodyPose, JointCoordinates, forward_kinematics
@@ -357,6 +357,28 @@ class PybulletWorld:
     def natural_angle(self) -> np.ndarray:
         """The RTS natural angles now (n,), rad."""
         return self.actuators.natural_angle
+
+    def deepest_contact(self) -> DeepestContact | None:
+        pieces = {body: name for name, body in self.ground_ids.items()}
+        points = [
+            c
+            for c in pybullet.getContactPoints(bodyA=self.robot_id, physicsClientId=self.client)
+            if c[2] in pieces
+        ]
+        if not points:
+            return None
+        cp = min(points, key=lambda c: c[8])
+        link, u = cp[3], self.units.length
+        leg = self._link_to_foot.get(link)
+        point = f"L_{leg + 1}" if leg is not None else f"segment {self._link_to_segment[link] + 1}"
+        piece = pieces[cp[2]]
+        return DeepestContact(
+            point=point,
+            piece=piece,
+            x=cp[5][0] / u,
+            z=cp[5][2] / u,
+            depth=max(0.0, -cp[8] / u),
+        )
 
     def engine_warning(self) -> str | None:
         """PyBullet reports no numerical failure of its own; the divergence checks of
