@@ -23,7 +23,8 @@ the same config: status "ok" or "diverged", its completion marker set and its ta
 intact (`centipede.run_dir.run_state`), and the config stored in its manifest equal to
 the requested one (``resume``, ``report`` and ``objective`` aside: they do not change
 the run). With ``resume=true`` a finished run of another config is run again, with a
-warning (the grid was edited: the directory's records then describe the new config).
+warning naming the settings that differ (the grid was edited, or an upgrade added a
+setting the stored run lacks: the directory's records then describe the new config).
 Without ``resume=true`` a job refuses to overwrite any finished run.
 
 A directory another process is writing is refused (exit 2; `centipede.run_dir.claim`)
@@ -74,6 +75,24 @@ def stored_config(out_dir: Path) -> dict[str, Any] | None:
         return json.loads((out_dir / "manifest.json").read_text()).get("config")
     except (OSError, ValueError, AttributeError):
         return None
+
+
+def config_differences(stored: Any, requested: Any, prefix: str = "") -> list[str]:
+    """Where two configs (plain dicts) differ, as ``key: stored → requested`` lines, a
+    key absent on one side shown as ``(absent)``: why resume runs a finished job again
+    (after an upgrade that added a setting, every job of a grid differs by it)."""
+    if not (isinstance(stored, dict) and isinstance(requested, dict)):
+        return [] if stored == requested else [f"{prefix}: {stored!r} → {requested!r}"]
+    out = []
+    for key in sorted(set(stored) | set(requested)):
+        name = f"{prefix}.{key}" if prefix else str(key)
+        if key not in stored or key not in requested:
+            old = repr(stored[key]) if key in stored else "(absent)"
+            new = repr(requested[key]) if key in requested else "(absent)"
+            out.append(f"{name}: {old} → {new}")
+        else:
+            out += config_differences(stored[key], requested[key], name)
+    return out
 
 
 def finished_summary(out_dir: Path, cfg: RunConfig | None = None) -> dict[str, Any] | None:
@@ -139,10 +158,16 @@ def main(cfg: DictConfig) -> Any:
         log.info("resume: %s is finished (status %s), skipped", out_dir, summary["status"])
     else:
         if earlier is not None:
+            differences = config_differences(
+                simulated_config(stored_config(out_dir) or {}),
+                simulated_config(json.loads(json.dumps(as_dict(run_cfg)))),
+            )
             log.warning(
-                "resume: %s holds a finished run of another config: running the "
+                "resume: %s holds a finished run of another config (%s): running the "
                 "requested config again in its place",
                 out_dir,
+                "; ".join(differences[:3])
+                + (f"; and {len(differences) - 3} more" if len(differences) > 3 else ""),
             )
         try:
             summary = run(run_cfg, out_dir)

@@ -11,7 +11,7 @@ from conftest import compose_config, run_cli
 from centipede.manifest import write_json
 from centipede.run_dir import _sha256
 from centipede.simulation import run
-from experiments.run import finished_summary
+from experiments.run import config_differences, finished_summary
 from terrains import build_terrain
 
 SHORT = ("robot.n_legs=6", "sim.duration=0.05")
@@ -107,3 +107,20 @@ def test_resume_reruns_a_job_that_failed_after_recording(tmp_path):
     res = run_cli(*SHORT, "resume=true", f"hydra.run.dir={out}")
     assert res.returncode == 0, res.stderr
     assert (out / "legs.parquet").stat().st_mtime_ns == stamp
+
+
+def test_resume_says_which_settings_differ_from_the_finished_run():
+    """The warning of a job run again names what changed, a setting the stored run did
+    not have (an upgrade that added it) shown as absent; nested keys dotted."""
+    stored = {"seed": 0, "engine": {"name": "mujoco"}, "controller": {"beta": 0.5}}
+    requested = {
+        "seed": 0,
+        "engine": {"name": "mujoco", "tree_root": "head"},
+        "controller": {"beta": 0.6},
+    }
+    assert config_differences(stored, requested) == [
+        "controller.beta: 0.5 → 0.6",
+        "engine.tree_root: (absent) → 'head'",
+    ]
+    assert config_differences(requested, requested) == []
+    assert config_differences({"a": [1, 2]}, {"a": [1, 3]}) == ["a: [1, 2] → [1, 3]"]

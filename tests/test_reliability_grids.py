@@ -71,6 +71,6 @@ def test_unsafe_values_stay_in_the_sweep_a_reused_folder_is_refused_and_resume_r
     )
     assert res.returncode == 0, out
     assert out.count("is finished (status ok), skipped") == 1
-    assert "holds a finished run of another config" in out
+    assert "holds a finished run of another config (controller.v_stance: 4.0 → 5.0)" in out
     rerun = json.loads(manifest_path.read_text())
     assert rerun["config"]["controller"]["v_stance"] == 5.0 and rerun["status"] == "ok"
