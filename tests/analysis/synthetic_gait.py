@@ -246,6 +246,16 @@ def with_leg_lifted(tables: RunTables, leg: int) -> RunTables:
     return _replace(tables, legs=legs, events=events)
 
 
+def with_leg_lost(tables: RunTables, leg: int) -> RunTables:
+    """The same run with ``leg`` lost from the start: lifted (phase 1), no contact, no
+    load, no events."""
+    legs = tables.legs.copy()
+    lost = legs["leg"] == leg
+    legs["lost"] = lost
+    legs.loc[lost, ["phase", "contact", "normal_force"]] = [1, False, 0.0]
+    return _replace(tables, legs=legs, events=tables.events[tables.events["leg"] != leg])
+
+
 def truncated(tables: RunTables, t_stop: float, status: str = "diverged") -> RunTables:
     """The same run stopped at t_stop (s) with ``status``: a run that diverged."""
     return _replace(

@@ -26,6 +26,7 @@ from analysis.synthetic_gait import (
     _replace,
     wave_gait,
     with_leg_lifted,
+    with_leg_lost,
 )
 from centipede.analysis import compute_metrics
 from centipede.analysis.footholds import footholds_under_body
@@ -168,19 +169,10 @@ def test_validity_of_the_wave_gait(gait):
     assert m["crossed"] is None and m["body_touched_ground"] is False
 
 
-def _lose(tables, leg: int):
-    """The same run with ``leg`` lost from the start: no contact, no events."""
-    legs = tables.legs.copy()
-    lost = legs["leg"] == leg
-    legs["lost"] = lost
-    legs.loc[lost, ["phase", "contact", "normal_force"]] = [1, False, 0.0]
-    return _replace(tables, legs=legs, events=tables.events[tables.events["leg"] != leg])
-
-
 def test_a_lost_middle_leg_is_skipped_by_the_wave():
     """Leg 10 lost: the pair (9, 11) lags 8/38, so Σ Δφ stays 2 waves over 18 pairs
     (mean lag 2/18); legs 1–9 renumbered as they are, 11–20 as 10–19."""
-    m, _ = compute_metrics(_lose(wave_gait(), 10))
+    m, _ = compute_metrics(with_leg_lost(wave_gait(), 10))
     assert m["lost_legs"] == [10] and m["legs_without_steps"] == []
     assert m["wave_number_lags"] == pytest.approx(2.0, abs=EXACT)
     assert m["phase_lag_mean"] == pytest.approx(2.0 / 18, abs=EXACT)
@@ -190,7 +182,7 @@ def test_a_lost_middle_leg_is_skipped_by_the_wave():
 
 def test_a_lost_tail_leg_shortens_the_wave():
     """Leg 20 lost: 18 pairs of 4/38, 1.895 waves; the support over 19 working legs."""
-    m, _ = compute_metrics(_lose(wave_gait(), 20))
+    m, _ = compute_metrics(with_leg_lost(wave_gait(), 20))
     assert m["lost_legs"] == [20]
     assert m["wave_number_lags"] == pytest.approx(18 * 4 / 38, abs=EXACT)
     assert m["phase_lag_mean"] == pytest.approx(4 / 38, abs=EXACT)
