@@ -29,6 +29,7 @@ from analysis.synthetic_gait import (
     with_leg_lost,
 )
 from centipede.analysis import compute_metrics
+from centipede.analysis.definitions import SERIES
 from centipede.analysis.footholds import footholds_under_body
 from centipede.analysis.samples import leg_samples
 from centipede.analysis.support import body_regions, support_counts, support_histogram
@@ -206,7 +207,9 @@ def test_a_run_without_a_config_is_undefined_with_its_reason():
     m, series = compute_metrics(tables)
     assert m["metric_warnings"] == ["no config (manifest.json): every metric is undefined"]
     assert all(v is None for k, v in m.items() if k != "metric_warnings")
-    assert series.empty
+    # no rows, but the documented float columns: its metrics.parquet has their schema
+    assert series.empty and list(series.columns) == list(SERIES)
+    assert (series.dtypes == np.float64).all()
 
 
 def test_a_config_without_the_stroke_leaves_order_undefined():

@@ -18,7 +18,7 @@ from analysis.synthetic_gait import (
     with_leg_lost,
     write_run,
 )
-from centipede.analysis import compute_metrics, write_metrics
+from centipede.analysis import compute_metrics, run_metrics, write_metrics
 from centipede.analysis.definitions import METRICS, SERIES
 from centipede.analysis.metrics import _renumbered, has_metrics
 
@@ -204,3 +204,15 @@ def test_one_working_leg_has_no_wave_and_says_so():
         "converged",
     ):
         assert m[key] is None, key
+
+
+def test_run_metrics_of_a_run_directory_are_those_of_its_tables(tmp_path):
+    """`run_metrics` reads the run directory (a path given as text too) and analyses
+    what it read: Parquet keeps every float64 bit, so the scalars and the series are
+    exactly those of the tables in memory."""
+    tables = wave_gait(n_ticks=401)
+    run_dir = write_run(tables, tmp_path / "run")
+    scalars, series = run_metrics(str(run_dir))
+    expected_scalars, expected_series = compute_metrics(tables)
+    assert scalars == expected_scalars
+    pd.testing.assert_frame_equal(series, expected_series)
