@@ -11,6 +11,9 @@ import pyarrow.parquet as pq
 import pytest
 
 from analysis.synthetic_gait import (
+    SEGMENT,
+    X_AEP,
+    X_PEP,
     _replace,
     standing,
     truncated,
@@ -21,6 +24,7 @@ from analysis.synthetic_gait import (
 from centipede.analysis import compute_metrics, run_metrics, write_metrics
 from centipede.analysis.definitions import METRICS, SERIES
 from centipede.analysis.metrics import _renumbered, has_metrics
+from centipede.analysis.order import StrokeGeometry, initial_state_lags, null_quantile
 
 
 def test_renumbered_keeps_the_working_legs_ranked_head_to_tail():
@@ -216,3 +220,110 @@ def test_run_metrics_of_a_run_directory_are_those_of_its_tables(tmp_path):
     expected_scalars, expected_series = compute_metrics(tables)
     assert scalars == expected_scalars
     pd.testing.assert_frame_equal(series, expected_series)
+
+
+def test_the_null_of_the_order_draws_from_the_run_s_seed():
+    """The order threshold is a quantile of random initial states drawn from the run's
+    seed (manifest.json's ``seed``): the same seed gives the same threshold to the bit,
+    another seed another one, and a manifest without a seed draws as seed 0."""
+    tables = wave_gait(n_ticks=401)
+
+    def threshold(**seed):
+        manifest = {k: v for k, v in tables.manifest.items() if k != "seed"} | seed
+        return compute_metrics(_replace(tables, manifest=manifest))[0]["order_threshold"]
+
+    without = threshold()
+    assert without == threshold(seed=0)
+    assert threshold(seed=1) == threshold(seed=1) != without
+
+
+def _events_moved(tables, leg: int, ticks: int):
+    """The same run with the events (phase signal) of ``leg`` ``ticks`` recording steps
+    of 10 ms later; those moved past the last sample (19 s) dropped."""
+    ev = tables.events.copy()
+    mine = ev["leg"] == leg
+    ev.loc[mine, "t"] = (np.round(ev.loc[mine, "t"] / 0.01) + ticks) * 0.01
+    ev = ev[ev["t"] <= 19.0 + 1e-9]
+    return _replace(tables, events=ev.sort_values(["t", "leg"], kind="stable"))
+
+
+def test_the_lag_series_is_summed_on_the_branch_of_the_window_s_wave():
+    """Leg 2 stepping 16 ticks late: the pair (1, 2) lags 20/38 and (2, 3) 26/38 (both
+    past ½), the 17 others 4/38. On [−½, ½) the sum is 1.0 waves, retrograde, so the
+    lags are summed on the retrograde branch [−¼, ¾): (20 + 26 + 17·4)/38 = 3 waves,
+    the scalar and every sample of the windowed series alike (float rounding: 1e-12)."""
+    m, series = compute_metrics(_events_moved(wave_gait(), 2, 16))
+    assert m["wave_direction"] == "retrograde"
+    assert m["wave_number_lags"] == pytest.approx(3.0, abs=1e-12)
+    np.testing.assert_allclose(series["wave_number_lags"], 3.0, atol=1e-12)
+
+
+def test_a_pair_without_a_lag_in_the_window_leaves_wave_number_a_undefined():
+    """Leg 20 stops stepping after its touchdown at 10.26 s, and leg 19 pauses from 9 s
+    to 10.98 s: both have complete cycles in the window (from 9.5 s), but no touchdown
+    of leg 20 follows any of leg 19's there, so the pair (19, 20) has no lag. Wave
+    number (a), the mean lag and the direction are undefined, said; the other wave
+    numbers stay; before 9 s the windowed series (on [−½, ½), no direction to choose a
+    branch) is the 19 lags of 4/38: 2 waves (float rounding: 1e-12)."""
+    tables = wave_gait()
+    ev = tables.events
+    tick = np.round(ev["t"].to_numpy() / 0.01)
+    leg = ev["leg"].to_numpy()
+    gone = ((leg == 19) & (tick >= 900) & (tick < 1080)) | ((leg == 20) & (tick > 1030))
+    m, series = compute_metrics(_replace(tables, events=ev[~gone]))
+    assert m["legs_without_steps"] == []
+    assert m["metric_warnings"] == [
+        "a neighbour pair has no phase lag in the window: wave number (a) and the "
+        "direction are undefined"
+    ]
+    assert m["wave_number_lags"] is None and m["phase_lag_mean"] is None
+    assert m["wave_direction"] is None and m["wave_number_groups"] is not None
+    early = series["t"].between(4.0, 6.0)
+    np.testing.assert_allclose(series["wave_number_lags"][early], 2.0, atol=1e-12)
+
+
+def test_a_tail_leg_landing_once_in_the_window_leaves_the_waves_undefined():
+    """Leg 20 (the tail) stops at 9 s and lands once more, at 18.62 s: no complete cycle
+    in the window, so the waves are undefined, said, although every pair has a lag (leg
+    20 lands after each start of leg 19's window cycles): wave number (a) is undefined
+    with the others, not a sum over those lags. With no direction there is no branch to
+    choose: the windowed series sums on [−½, ½). Leg 2 steps 16 ticks late (as above),
+    so that the branch matters: early in the run (4–6 s) the series is
+    (−18 − 12 + 17·4)/38 = 1 wave, not the retrograde branch's 3 (float rounding:
+    1e-12)."""
+    tables = _events_moved(wave_gait(), 2, 16)
+    ev = tables.events
+    tick = np.round(ev["t"].to_numpy() / 0.01)
+    gone = (ev["leg"].to_numpy() == 20) & (tick >= 900) & (tick != 1862)
+    m, series = compute_metrics(_replace(tables, events=ev[~gone]))
+    assert m["legs_without_steps"] == [20]
+    assert (
+        "legs [20] have no complete step cycle in the window: wave numbers, direction and "
+        "convergence are undefined" in m["metric_warnings"]
+    )
+    for key in ("wave_number_lags", "phase_lag_mean", "wave_direction", "wave_number_groups"):
+        assert m[key] is None, key
+    early = series["t"].between(4.0, 6.0)
+    np.testing.assert_allclose(series["wave_number_lags"][early], 1.0, atol=1e-12)
+
+
+def _null_threshold(n_legs: int, duty: float) -> float:
+    """The order threshold of `compute_metrics` computed by hand: the 99 % quantile of
+    R over the null's lags, drawn first from the seed-0 generator for the synthetic
+    robot's stroke and segment and the given duty factor."""
+    geometry = StrokeGeometry(x_pep=X_PEP, x_aep=X_AEP, spacing=SEGMENT, duty=duty)
+    rng = np.random.default_rng(0)
+    return null_quantile(initial_state_lags(rng, n_legs, geometry), n_legs - 1, rng)
+
+
+@pytest.mark.parametrize(
+    ("tables", "duty"),
+    [(wave_gait(stance=25, n_ticks=401), 25 / 38), (standing(n_ticks=201), 0.5)],
+    ids=["stance-25-of-38", "standing"],
+)
+def test_the_null_of_the_order_takes_the_gait_s_duty_factor(tables, duty):
+    """The null's random initial states are read as phases with the run's duty factor
+    (25/38 for a stance of 25 ticks of 38), or ½ when there is no step cycle to measure
+    it (a robot standing still): the threshold is that quantile, to the bit."""
+    m, _ = compute_metrics(tables)
+    assert m["order_threshold"] == _null_threshold(20, duty)
