@@ -186,7 +186,11 @@ def test_two_working_legs_have_one_pair_and_a_wave(n_legs, lost, lag_ticks):
     tables = wave_gait(n_legs=n_legs)
     m, _ = compute_metrics(with_leg_lost(tables, lost) if lost else tables)
     assert ONE_LEG not in m["metric_warnings"]
+    # both feet off the ground for 15 ticks of every 38: not physically valid, said
+    assert "physically invalid run: airborne" in m["metric_warnings"]
     assert m["legs_without_steps"] == []
+    # the null is defined for one pair (R of one lag is 1: the threshold is 1 too)
+    assert m["order_threshold"] == _null_threshold(2, 0.5)
     assert m["wave_number_lags"] == pytest.approx(lag_ticks / 38, abs=1e-12)
     assert m["phase_lag_mean"] == pytest.approx(lag_ticks / 38, abs=1e-12)
     assert m["wave_number_groups"] is not None and m["wave_number_spectral"] is not None
@@ -327,3 +331,38 @@ def test_the_null_of_the_order_takes_the_gait_s_duty_factor(tables, duty):
     it (a robot standing still): the threshold is that quantile, to the bit."""
     m, _ = compute_metrics(tables)
     assert m["order_threshold"] == _null_threshold(20, duty)
+
+
+def test_a_robot_pressing_down_without_moving_fails_two_criteria_and_says_both():
+    """Standing still with 0.1 N on every foot: 0.1 N over a weight of 21.9 mN is 4.6
+    body weights (more than 2), and the body never moves (a stall from the first
+    sample): the warning names both failed criteria, in the order of the checks."""
+    tables = standing(n_ticks=201)
+    legs = tables.legs.assign(normal_force=0.1)
+    m, _ = compute_metrics(_replace(tables, legs=legs))
+    assert m["validity_failures"] == ["peak_leg_load", "stall"]
+    assert "physically invalid run: peak_leg_load, stall" in m["metric_warnings"]
+    assert m["stall_time"] == pytest.approx(2.01, abs=1e-12)  # all 201 samples × 10 ms
+
+
+def test_a_config_without_a_mass_leaves_validity_undefined_and_says_why():
+    """No ``mass_c``: no body weight, so the peak leg load (a multiple of it) and with
+    it physical validity cannot be judged."""
+    tables = _with_config(wave_gait(n_ticks=401), lambda c: c["robot"].pop("mass_c"))
+    m, _ = compute_metrics(tables)
+    assert m["metric_warnings"] == [
+        "physical validity undefined: the config lacks masses or speeds"
+    ]
+    assert m["physically_valid"] is None and m["peak_leg_load"] is None
+
+
+def test_a_run_without_body_table_has_no_speed_and_no_stall():
+    """body.parquet missing (said): no centroid, so no speed (None, an all-NaN series)
+    and no stall can be seen; the criteria of the legs are still judged."""
+    tables = wave_gait(n_ticks=401)
+    tables = _replace(tables, body=tables.body.iloc[:0], missing=("body.parquet",))
+    m, series = compute_metrics(tables)
+    assert m["metric_warnings"] == ["body.parquet is missing"]
+    assert m["speed"] is None and m["stride_length"] is None
+    assert series["speed"].isna().all() and len(series) == 401
+    assert m["stall_time"] == 0.0 and m["physically_valid"] is True
