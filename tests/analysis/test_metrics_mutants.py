@@ -15,6 +15,7 @@ from analysis.synthetic_gait import (
     X_AEP,
     X_PEP,
     _replace,
+    disordered,
     standing,
     truncated,
     wave_gait,
@@ -366,3 +367,40 @@ def test_a_run_without_body_table_has_no_speed_and_no_stall():
     assert m["speed"] is None and m["stride_length"] is None
     assert series["speed"].isna().all() and len(series) == 401
     assert m["stall_time"] == 0.0 and m["physically_valid"] is True
+
+
+def test_a_gait_ordered_only_after_the_window_start_has_not_converged():
+    """Legs at random phases until 10.64 s (`disordered`, seed 0), the wave after:
+    ordered from 10.64 s, after the window start (9.5 s), so not converged, said, even
+    though every judged cycle of the window is then ordered (a fraction of 1 would pass
+    the second test alone). Float rounding of the cycle starts: 1e-9."""
+    m, _ = compute_metrics(disordered(wave_gait(), 0.0, 10.64, 0.38))
+    assert m["convergence_time"] == pytest.approx(10.64, abs=1e-9)
+    assert m["ordered_fraction"] == 1.0 and m["converged"] is False
+    assert m["metric_warnings"] == [
+        "not converged: no 3 consecutive body cycles with the neighbour-lag order R above "
+        "the null's 99% quantile starting by the window start 9.50 s"
+    ]
+
+
+def test_a_gait_ordered_early_but_disordered_in_the_window_has_not_converged():
+    """Ordered from the start, then legs at random phases from 10.26 s to 17.1 s (seed
+    0): ordered by 0 s, but fewer than half of the window's judged body cycles are
+    ordered, so not converged, said with that fraction."""
+    m, _ = compute_metrics(disordered(wave_gait(), 10.26, 17.1, 0.38))
+    fraction = m["ordered_fraction"]
+    assert m["convergence_time"] == 0.0 and fraction < 0.5 and m["converged"] is False
+    assert m["metric_warnings"] == [
+        f"not converged: ordered by 0.00 s, but only {fraction:.0%} of the analysis "
+        "window's body cycles are ordered (at least 50% needed)"
+    ]
+
+
+def test_a_gait_ordered_from_exactly_the_window_start_has_converged():
+    """Random phases until the window start, the wave from there: ordered "by" the
+    window start includes it. Recording step 0.125 s and period 38 steps (4.75 s): the
+    times, the window start 118.75 s and the body cycle starts (25 periods) are exact
+    binary fractions, so the boundary is met exactly."""
+    m, _ = compute_metrics(disordered(wave_gait(dt=0.125), 0.0, 118.75, 4.75))
+    assert m["window_start"] == 118.75 and m["convergence_time"] == 118.75
+    assert m["converged"] is True
