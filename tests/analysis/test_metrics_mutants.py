@@ -404,3 +404,62 @@ def test_a_gait_ordered_from_exactly_the_window_start_has_converged():
     m, _ = compute_metrics(disordered(wave_gait(dt=0.125), 0.0, 118.75, 4.75))
     assert m["window_start"] == 118.75 and m["convergence_time"] == 118.75
     assert m["converged"] is True
+
+
+def _phase_rolled(tables, leg: int, ticks: int):
+    """The same run with the recorded phase of ``leg`` ``ticks`` samples later
+    (circularly; the events and the contacts unchanged)."""
+    legs = tables.legs.copy()
+    mine = (legs["leg"] == leg).to_numpy()
+    legs.loc[mine, "phase"] = np.roll(legs.loc[mine, "phase"].to_numpy(), ticks)
+    return _replace(tables, legs=legs)
+
+
+@pytest.mark.parametrize(
+    ("change", "largest"),
+    [
+        (lambda t: _events_moved(t, 2, 16), "wave_number_lags"),
+        (lambda t: _phase_rolled(t, 2, 16), "wave_number_groups"),
+    ],
+    ids=["events-of-leg-2-late", "phase-of-leg-2-late"],
+)
+def test_the_spread_of_the_wave_numbers_is_over_all_three_estimates(change, largest):
+    """Leg 2 late in its events only (wave number (a) 3, (b) 2) or in its recorded
+    phase only ((a) 2, (b) 2.58): each time a different estimate is the largest, and
+    the spread is the largest minus the smallest of all three (float rounding:
+    1e-12); more than 1 wave is inconsistent, said with both numbers."""
+    m, _ = compute_metrics(change(wave_gait()))
+    estimates = [m[k] for k in ("wave_number_lags", "wave_number_groups", "wave_number_spectral")]
+    assert max(estimates) == m[largest]
+    spread = max(estimates) - min(estimates)
+    assert m["wave_number_spread"] == pytest.approx(spread, abs=1e-12)
+    assert m["gait_metrics_consistent"] is (spread <= 1.0)
+    disagree = (
+        f"the gait metrics disagree: wave numbers (a)–(c) spread {spread:.2f} waves, "
+        f"support / (duty·N) off 1 by {m['support_duty_deviation']:.2f}"
+    )
+    assert (disagree in m["metric_warnings"]) is (spread > 1.0)
+
+
+def test_a_block_in_the_layout_is_crossed_and_judged_over_its_stretch():
+    """A block over [0.8, 0.81] m in the manifest's layout: the head T_1 (at
+    0.1 m/s · t + 2 mm) reaches it at 7.98 s, the tail T_21 (0.1 m/s · t − 78 mm) leaves
+    it at 8.88 s; the run crosses it, and the criteria over that stretch are those of
+    the uniform gait (peak load 4 mN over the weight, valid). A manifest without a
+    layout is flat ground: nothing to cross, no stretch to judge."""
+    tables = wave_gait()
+    layout = [
+        {"name": "ground_1", "x_start": -0.2, "x_end": 0.8, "top": 0.0},
+        {"name": "block_1", "x_start": 0.8, "x_end": 0.81, "top": 1e-3},
+        {"name": "ground_2", "x_start": 0.81, "x_end": 2.0, "top": 0.0},
+    ]
+    m, _ = compute_metrics(_replace(tables, manifest={**tables.manifest, "terrain_layout": layout}))
+    assert (m["obstacle_start"], m["obstacle_end"]) == (0.8, 0.81)
+    assert m["crossed"] is True and m["crossing_physically_valid"] is True
+    (block,) = m["obstacle_validity"]
+    assert block["piece"] == "block_1"
+    assert (block["t_on"], block["t_off"]) == pytest.approx((7.98, 8.88), abs=1e-9)
+    assert block["peak_leg_load"] == m["peak_leg_load"] and block["physically_valid"] is True
+    flat = {k: v for k, v in tables.manifest.items() if k != "terrain_layout"}
+    m, _ = compute_metrics(_replace(tables, manifest=flat))
+    assert m["crossed"] is None and m["obstacle_validity"] == []
