@@ -463,3 +463,12 @@ def test_a_block_in_the_layout_is_crossed_and_judged_over_its_stretch():
     flat = {k: v for k, v in tables.manifest.items() if k != "terrain_layout"}
     m, _ = compute_metrics(_replace(tables, manifest=flat))
     assert m["crossed"] is None and m["obstacle_validity"] == []
+
+
+def test_exactly_half_of_the_window_ordered_is_converged():
+    """Ordered from the start, then random phases from 9.88 s to 14.44 s (seed 1, a
+    draw found to leave exactly 11 of the window's 22 judged body cycles ordered): half
+    is the least that counts as converged (at least 50 %), so converged, no warning."""
+    m, _ = compute_metrics(disordered(wave_gait(), 9.88, 14.44, 0.38, seed=1))
+    assert m["ordered_fraction"] == 0.5 and m["convergence_time"] == 0.0
+    assert m["converged"] is True and m["metric_warnings"] == []
