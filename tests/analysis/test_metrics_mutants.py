@@ -308,6 +308,10 @@ def test_a_tail_leg_landing_once_in_the_window_leaves_the_waves_undefined():
     )
     for key in ("wave_number_lags", "phase_lag_mean", "wave_direction", "wave_number_groups"):
         assert m[key] is None, key
+    # convergence is not judged either, although R is defined in all 49 body cycles
+    assert m["order_cycles"] == 49
+    for key in ("convergence_time", "order_persistence", "steady_order_time"):
+        assert m[key] is None, key
     early = series["t"].between(4.0, 6.0)
     np.testing.assert_allclose(series["wave_number_lags"][early], 1.0, atol=1e-12)
 
