@@ -476,3 +476,16 @@ def test_exactly_half_of_the_window_ordered_is_converged():
     m, _ = compute_metrics(disordered(wave_gait(), 9.88, 14.44, 0.38, seed=1))
     assert m["ordered_fraction"] == 0.5 and m["convergence_time"] == 0.0
     assert m["converged"] is True and m["metric_warnings"] == []
+
+
+def test_the_window_s_order_includes_the_body_cycle_starting_at_its_start():
+    """Random phases from 113 s to 128.25 s on the exact binary grid (0.125 s steps,
+    period 4.75 s): the body cycle that starts exactly at the window start (118.75 s,
+    25 periods) is the last disordered one (R ≈ 0.54) and belongs to the window, so the
+    window's mean R is that of the judged cycles starting at or after 118.75 s, read
+    from the series at each cycle start (float rounding: 1e-12)."""
+    m, series = compute_metrics(disordered(wave_gait(dt=0.125), 113.0, 128.25, 4.75))
+    k = np.arange(len(series))
+    starts = series["order_parameter"][(k % 38 == 0) & (series["t"] >= 118.75)].dropna()
+    assert series["t"][starts.index[0]] == 118.75 and starts.iloc[0] < 0.6
+    assert m["order_parameter_mean"] == pytest.approx(starts.mean(), abs=1e-12)
