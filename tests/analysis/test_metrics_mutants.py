@@ -11,6 +11,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from analysis.synthetic_gait import (
+    FOOT_RADIUS,
     SEGMENT,
     X_AEP,
     X_PEP,
@@ -24,8 +25,10 @@ from analysis.synthetic_gait import (
 )
 from centipede.analysis import compute_metrics, run_metrics, write_metrics
 from centipede.analysis.definitions import METRICS, SERIES
+from centipede.analysis.footholds import foothold_tolerance, footholds_under_body
 from centipede.analysis.metrics import _renumbered, has_metrics
 from centipede.analysis.order import StrokeGeometry, initial_state_lags, null_quantile
+from centipede.analysis.samples import leg_samples
 
 
 def test_renumbered_keeps_the_working_legs_ranked_head_to_tail():
@@ -489,3 +492,32 @@ def test_the_window_s_order_includes_the_body_cycle_starting_at_its_start():
     starts = series["order_parameter"][(k % 38 == 0) & (series["t"] >= 118.75)].dropna()
     assert series["t"][starts.index[0]] == 118.75 and starts.iloc[0] < 0.6
     assert m["order_parameter_mean"] == pytest.approx(starts.mean(), abs=1e-12)
+
+
+def test_a_touchdown_exactly_the_tolerance_from_the_front_foothold_is_on_it():
+    """Leg 10's touchdown at 11.76 s (tick 36 + 38·30) moved to exactly the foothold
+    tolerance (0.9 mm) ahead of leg 9's foot, which is set to x = 0 at that sample: the
+    follow error is then the tolerance to the bit (a difference from 0), and "on the
+    front foothold" includes the tolerance, so every touchdown still counts."""
+    tables = wave_gait()
+    tolerance = foothold_tolerance(FOOT_RADIUS)
+    legs = tables.legs.copy()
+    at = np.isclose(legs["t"], 11.76, atol=1e-9)
+    legs.loc[at & (legs["leg"] == 9), "foot_x"] = 0.0
+    legs.loc[at & (legs["leg"] == 10), "foot_x"] = tolerance
+    m, _ = compute_metrics(_replace(tables, legs=legs))
+    assert m["touchdowns_on_front_foothold"] == 1.0
+    assert m["follow_error_abs_mean"] > 0.0
+
+
+def test_the_foothold_spacing_cv_is_its_standard_deviation_over_its_mean():
+    """Legs 11–20 landing 2 mm ahead of legs 1–10: the footholds under the body are no
+    longer evenly spaced, and the coefficient of variation is the standard deviation
+    of the per-sample spacings in the window over their mean (float rounding: 1e-12)."""
+    tables = _shifted_behind(wave_gait(), 11, 2e-3)
+    m, _ = compute_metrics(tables)
+    legs = leg_samples(tables.legs, 20)
+    under = footholds_under_body(legs.foot_x, legs.contact, foothold_tolerance(FOOT_RADIUS))
+    spacing = under.spacing[legs.t[under.row] >= 9.5]
+    assert spacing.std() > 0.0
+    assert m["foothold_spacing_cv"] == pytest.approx(spacing.std() / spacing.mean(), abs=1e-12)
