@@ -380,10 +380,13 @@ def test_a_gait_ordered_only_after_the_window_start_has_not_converged():
     """Legs at random phases until 10.64 s (`disordered`, seed 0), the wave after:
     ordered from 10.64 s, after the window start (9.5 s), so not converged, said, even
     though every judged cycle of the window is then ordered (a fraction of 1 would pass
-    the second test alone). Float rounding of the cycle starts: 1e-9."""
+    the second test alone); the order persists without a lapse from then on. Float
+    rounding of the cycle starts: 1e-9."""
     m, _ = compute_metrics(disordered(wave_gait(), 0.0, 10.64, 0.38))
     assert m["convergence_time"] == pytest.approx(10.64, abs=1e-9)
     assert m["ordered_fraction"] == 1.0 and m["converged"] is False
+    # persistence counts from the convergence on, not the disordered cycles before it
+    assert m["order_persistence"] == 1.0 and m["order_lapses"] == 0
     assert m["metric_warnings"] == [
         "not converged: no 3 consecutive body cycles with the neighbour-lag order R above "
         "the null's 99% quantile starting by the window start 9.50 s"
