@@ -313,7 +313,13 @@ def test_a_tail_leg_landing_once_in_the_window_leaves_the_waves_undefined():
         assert m[key] is None, key
     # convergence is not judged either, although R is defined in all 49 body cycles
     assert m["order_cycles"] == 49
-    for key in ("convergence_time", "order_persistence", "steady_order_time"):
+    for key in (
+        "convergence_time",
+        "order_persistence",
+        "steady_order_time",
+        "order_parameter_mean",
+        "order_parameter_first",
+    ):
         assert m[key] is None, key
     early = series["t"].between(4.0, 6.0)
     np.testing.assert_allclose(series["wave_number_lags"][early], 1.0, atol=1e-12)
@@ -382,7 +388,10 @@ def test_a_gait_ordered_only_after_the_window_start_has_not_converged():
     though every judged cycle of the window is then ordered (a fraction of 1 would pass
     the second test alone); the order persists without a lapse from then on. Float
     rounding of the cycle starts: 1e-9."""
-    m, _ = compute_metrics(disordered(wave_gait(), 0.0, 10.64, 0.38))
+    m, series = compute_metrics(disordered(wave_gait(), 0.0, 10.64, 0.38))
+    # R of the first body cycle (0–0.38 s, 38 samples), not of the second
+    r = series["order_parameter"]
+    assert m["order_parameter_first"] == r[0] and r[0] != r[38]
     assert m["convergence_time"] == pytest.approx(10.64, abs=1e-9)
     assert m["ordered_fraction"] == 1.0 and m["converged"] is False
     # persistence counts from the convergence on, not the disordered cycles before it
@@ -524,3 +533,15 @@ def test_the_foothold_spacing_cv_is_its_standard_deviation_over_its_mean():
     spacing = under.spacing[legs.t[under.row] >= 9.5]
     assert spacing.std() > 0.0
     assert m["foothold_spacing_cv"] == pytest.approx(spacing.std() / spacing.mean(), abs=1e-12)
+
+
+def test_a_leg_lost_at_the_last_sample_is_lost_and_out_of_the_gait():
+    """Leg 10 lost at the last sample only (19 s): ``lost_legs`` lists the legs lost at
+    the end of the run, and the gait is that of the legs working through the whole
+    window: 19 legs, the pair (9, 11) lagging 8/38, 2 waves (float rounding: 1e-12)."""
+    tables = wave_gait()
+    legs = tables.legs.assign(lost=(tables.legs["leg"] == 10) & (tables.legs["t"] > 18.995))
+    m, _ = compute_metrics(_replace(tables, legs=legs))
+    assert m["lost_legs"] == [10]
+    assert m["wave_number_lags"] == pytest.approx(2.0, abs=1e-12)
+    assert m["phase_lag_mean"] == pytest.approx(2.0 / 18, abs=1e-12)
