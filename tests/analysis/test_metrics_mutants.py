@@ -380,6 +380,7 @@ def test_a_run_without_body_table_has_no_speed_and_no_stall():
     assert m["speed"] is None and m["stride_length"] is None
     assert series["speed"].isna().all() and len(series) == 401
     assert m["stall_time"] == 0.0 and m["physically_valid"] is True
+    assert m["body_touched_ground"] is False  # no body point, no body force
 
 
 def test_a_gait_ordered_only_after_the_window_start_has_not_converged():
@@ -465,7 +466,8 @@ def test_a_block_in_the_layout_is_crossed_and_judged_over_its_stretch():
     0.1 m/s · t + 2 mm) reaches it at 7.98 s, the tail T_21 (0.1 m/s · t − 78 mm) leaves
     it at 8.88 s; the run crosses it, and the criteria over that stretch are those of
     the uniform gait (peak load 4 mN over the weight, valid). A manifest without a
-    layout is flat ground: nothing to cross, no stretch to judge."""
+    layout is flat ground: nothing to cross, no stretch to judge. A body point loaded
+    by the ground makes the crossing no success."""
     tables = wave_gait()
     layout = [
         {"name": "ground_1", "x_start": -0.2, "x_end": 0.8, "top": 0.0},
@@ -479,6 +481,12 @@ def test_a_block_in_the_layout_is_crossed_and_judged_over_its_stretch():
     assert block["piece"] == "block_1"
     assert (block["t_on"], block["t_off"]) == pytest.approx((7.98, 8.88), abs=1e-9)
     assert block["peak_leg_load"] == m["peak_leg_load"] and block["physically_valid"] is True
+    # a body point loaded once (1 mN, at 8 s): the body touched the ground, no success
+    body = tables.body.copy()
+    body.loc[np.isclose(body["t"], 8.0) & (body["point"] == "C"), "normal_force"] = 1e-3
+    touched = _replace(tables, body=body, manifest={**tables.manifest, "terrain_layout": layout})
+    m, _ = compute_metrics(touched)
+    assert m["body_touched_ground"] is True and m["crossing_success"] is False
     flat = {k: v for k, v in tables.manifest.items() if k != "terrain_layout"}
     m, _ = compute_metrics(_replace(tables, manifest=flat))
     assert m["crossed"] is None and m["obstacle_validity"] == []
