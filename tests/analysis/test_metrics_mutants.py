@@ -423,6 +423,7 @@ def test_a_gait_ordered_from_exactly_the_window_start_has_converged():
     binary fractions, so the boundary is met exactly."""
     m, _ = compute_metrics(disordered(wave_gait(dt=0.125), 0.0, 118.75, 4.75))
     assert m["window_start"] == 118.75 and m["convergence_time"] == 118.75
+    assert m["convergence_cycles"] == 25.0  # 118.75 s / 4.75 s, exact
     assert m["converged"] is True
 
 
