@@ -379,6 +379,7 @@ def test_a_run_without_body_table_has_no_speed_and_no_stall():
     assert m["metric_warnings"] == ["body.parquet is missing"]
     assert m["speed"] is None and m["stride_length"] is None
     assert series["speed"].isna().all() and len(series) == 401
+    assert series["speed"].dtype == np.float64  # NaN, not None: a float column on file
     assert m["stall_time"] == 0.0 and m["physically_valid"] is True
     assert m["body_touched_ground"] is False  # no body point, no body force
 
