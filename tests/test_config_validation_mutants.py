@@ -14,6 +14,7 @@ Hydra composition): the file runs in about a second.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -21,15 +22,29 @@ from pathlib import Path
 import pytest
 
 from centipede.config import (
+    BaselineConfig,
+    BODY_STIFFNESS_STEP_LIMIT,
+    MAX_PHYSICS_STEPS,
+    MAX_SETTLE_TIME,
+    MAX_SOLVER_ITERATIONS,
+    MIN_PHYSICS_DT,
+    PYBULLET_MAX_LEGS,
     PYBULLET_MIN_CONTACT_DAMPING,
     ConfigError,
     ControllerConfig,
+    LegLossEvent,
     MujocoConfig,
     PybulletConfig,
     RobotConfig,
     RunConfig,
     SimConfig,
+    as_dict,
+    lost_leg_numbers,
+    max_legs,
+    physics_step,
+    robot_dof,
     robot_mass,
+    supported_legs,
     validate,
 )
 from terrains.config import BumpsConfig, PatchConfig, ProfileConfig, ScaffoldConfig, TerrainConfig
@@ -252,4 +267,297 @@ def test_pybullet_refuses_a_patch_damping_below_its_links_own(damping):
 def test_pybullet_accepts_a_patch_damping_equal_to_its_links_own():
     validate(
         cfg(terrain=PatchConfig(friction=None, stiffness=1e3, damping=PYBULLET_MIN_CONTACT_DAMPING))
+    )
+
+
+# --- MuJoCo's settings -----------------------------------------------------------------
+
+M = MujocoConfig()
+
+
+def mujoco(**kw) -> RunConfig:
+    return cfg(engine=replace(M, **kw))
+
+
+@pytest.mark.parametrize(
+    "name, bad, choices",
+    [
+        ("integrator", "rk4", "euler | implicit | implicitfast"),
+        ("solver", "Newton", "newton | cg | pgs"),
+        ("cone", "", "pyramidal | elliptic"),
+        ("jacobian", "none", "dense | sparse | auto"),
+        ("tree_root", "tail", "head | middle"),
+    ],
+)
+def test_mujoco_choices_are_refused_with_the_value_and_the_list(name, bad, choices):
+    refused(mujoco(**{name: bad}), f"engine.{name}", bad, choices)
+
+
+@pytest.mark.parametrize("name", ["iterations", "ls_iterations"])
+def test_mujoco_iterations_run_from_one_to_the_bound(name):
+    """At least one solver iteration; at most MAX_SOLVER_ITERATIONS (bounded work)."""
+    N = MAX_SOLVER_ITERATIONS
+    for bad in (0, N + 1):
+        refused(mujoco(**{name: bad}), f"engine.{name}", bad, f"an integer in [1, {N}]")
+    for good in (1, N):
+        validate(mujoco(**{name: good}))
+
+
+def test_mujoco_impedance_lies_in_the_open_unit_interval_and_rises():
+    """solimp: 0 < dmin ≤ dmax < 1 (MuJoCo's impedance is a fraction); the value
+    reported is the pair."""
+    for dmin, dmax in ((0.0, 0.95), (0.9, 1.0), (0.9, 1.5), (0.95, 0.9)):
+        refused(
+            mujoco(contact_dmin=dmin, contact_dmax=dmax),
+            "engine.contact_dmin",
+            (dmin, dmax),
+            "0 < contact_dmin ≤ contact_dmax < 1",
+        )
+    validate(mujoco(contact_dmin=0.9, contact_dmax=0.9))
+    validate(mujoco(contact_dmin=EPS, contact_dmax=1.0 - EPS))
+
+
+def test_mujoco_contact_time_constant_is_at_least_two_physics_steps():
+    """MuJoCo raises a time constant below 2·dt to 2·dt without a word: refused."""
+    dt = M.physics_dt
+    refused(
+        mujoco(contact_timeconst=2.0 * dt - EPS),
+        "engine.contact_timeconst",
+        2.0 * dt - EPS,
+        f"≥ 2·engine.physics_dt = {2.0 * dt!r} (MuJoCo would silently raise it to that)",
+    )
+    validate(mujoco(contact_timeconst=2.0 * dt))
+    validate(mujoco(contact_timeconst=2.5 * dt))
+
+
+# --- the time line ---------------------------------------------------------------------
+
+P = PybulletConfig()
+
+
+def test_the_shortest_physics_step_is_accepted_and_one_below_is_refused():
+    """MIN_PHYSICS_DT = 1 µs itself is allowed (a 1.2 s run: 1.2e6 steps, within the
+    bounded work); below, refused reporting the step."""
+    short = {"duration": 1.0}
+    validate(cfg(sim=short, engine=replace(P, physics_dt=MIN_PHYSICS_DT)))
+    refused(
+        cfg(sim=short, engine=replace(P, physics_dt=MIN_PHYSICS_DT * (1 - 1e-6))),
+        "engine.physics_dt",
+        MIN_PHYSICS_DT * (1 - 1e-6),
+        f"≥ MIN_PHYSICS_DT = {MIN_PHYSICS_DT} s",
+    )
+
+
+@pytest.mark.parametrize(
+    "field, value, allowed",
+    [
+        ("initial_clearance", C.l_bar + EPS, f"≤ controller.l_bar (placed, not dropped) = {C.l_bar!r}"),
+        ("settle_time", MAX_SETTLE_TIME + EPS, f"≤ MAX_SETTLE_TIME (s) = {MAX_SETTLE_TIME!r}"),
+        (
+            "max_penetration",
+            R.foot_radius + EPS,
+            f"≤ robot.foot_radius (deeper, a foot's centre is in the ground) = {R.foot_radius!r}",
+        ),
+    ],
+)
+def test_sim_upper_bounds_name_what_bounds_them(field, value, allowed):
+    refused(cfg(sim={field: value}), f"sim.{field}", value, allowed)
+    validate(cfg(sim={field: value - EPS}))
+
+
+def test_a_record_interval_too_long_to_divide_is_refused_not_overflowed():
+    """1e308 / 1e-3 overflows to inf: no whole multiple to round to (round(inf) would
+    raise OverflowError, not a refusal)."""
+    refused(
+        cfg(sim={"record_dt": 1e308}),
+        "sim.record_dt",
+        1e308,
+        f"a whole multiple of sim.control_dt = {S.control_dt!r}",
+    )
+
+
+def test_a_control_step_just_short_of_the_physics_step_is_refused():
+    """0.9999995 physics steps: within the 1e-6 rounding tolerance of 1, but less than
+    one step."""
+    dt = P.physics_dt * (1 - 5e-7)
+    refused(
+        cfg(sim={"control_dt": dt, "record_dt": 10 * dt}),
+        "sim.control_dt",
+        dt,
+        f"a whole multiple of engine.physics_dt = {P.physics_dt!r}",
+    )
+
+
+def test_the_whole_multiple_tolerance_is_relative_to_the_ratio():
+    """5.0000025 physics steps per control step: off by 2.5e-6 steps, inside the
+    tolerance 1e-6 × 5 = 5e-6 (relative), so accepted; 5.00001 steps (off by 1e-5) is
+    refused."""
+    validate(cfg(sim={"control_dt": 5 * P.physics_dt * (1 + 5e-7), "record_dt": 1e-2}))
+    bad = 5 * P.physics_dt * (1 + 2e-6)
+    assert refusal(cfg(sim={"control_dt": bad})).field_name == "sim.control_dt"
+
+
+def test_exactly_the_most_physics_steps_is_accepted():
+    """(0 + 2000 s) / 0.2 ms = 1e7 steps exactly = MAX_PHYSICS_STEPS; one record
+    interval more is refused."""
+    assert 2000.0 / P.physics_dt == MAX_PHYSICS_STEPS
+    validate(cfg(sim={"settle_time": 0.0, "duration": 2000.0}))
+    err = refusal(cfg(sim={"settle_time": 0.0, "duration": 2000.01}))
+    assert (err.field_name, err.value) == ("sim.duration", 2000.01)
+
+
+# --- the body's pitch springs ----------------------------------------------------------
+
+
+def test_a_profile_of_the_wrong_length_is_reported_whole():
+    profile = [1.0] * (R.n_legs - 2)
+    refused(
+        cfg({"body_damping_profile": profile}),
+        "robot.body_damping_profile",
+        profile,
+        f"empty or robot.n_legs − 1 = {R.n_legs - 1} factors (joints T_2 … T_N)",
+    )
+
+
+def test_the_stiffest_spring_may_equal_the_engine_limit():
+    """BODY_STIFFNESS_STEP_LIMIT / dt² is allowed itself (≤): 5.2e-11 / (0.2 ms)² =
+    1.3e-3 N·m/rad on PyBullet."""
+    limit = BODY_STIFFNESS_STEP_LIMIT["pybullet"] / P.physics_dt**2
+    validate(cfg({"body_stiffness": limit}))
+    refused(
+        cfg({"body_stiffness": limit * (1 + 1e-9)}),
+        "robot.body_stiffness",
+        limit * (1 + 1e-9),
+        f"a stiffest pitch spring (robot.body_stiffness × robot.body_stiffness_profile) "
+        f"≤ {limit:.3g} N·m/rad, the most engine=pybullet integrates stably at "
+        f"engine.physics_dt = {P.physics_dt!r} s (BODY_STIFFNESS_STEP_LIMIT / dt²: shorten "
+        f"engine.physics_dt for a stiffer body)",
+    )
+
+
+def test_a_too_stiff_profile_reports_its_stiffest_spring():
+    """With a profile the stiffest spring is body_stiffness × its largest factor
+    (1e-3 × 2 = 2e-3 N·m/rad > 1.3e-3): the profile is named, with that product."""
+    profile = [1.0] * (R.n_legs - 2) + [2.0]
+    err = refusal(cfg({"body_stiffness_profile": profile}))
+    assert (err.field_name, err.value) == ("robot.body_stiffness_profile", R.body_stiffness * 2.0)
+
+
+# --- lost legs ---------------------------------------------------------------------------
+
+
+def test_a_leg_loss_event_that_is_not_an_event_is_refused_whole():
+    """A programmatic config may put a plain dict where OmegaConf would have built a
+    `LegLossEvent`: refused at its index, reporting it."""
+    event = {"t": 1.0, "leg": 3}
+    refused(
+        cfg({"leg_loss_events": [LegLossEvent(0.5, 2), event]}),
+        "robot.leg_loss_events[1]",
+        event,
+        "an event {t: seconds, leg: leg number}",
+    )
+
+
+def test_lost_leg_numbers_lists_the_start_then_the_events_in_order():
+    r = replace(R, lost_legs=[3, 1], leg_loss_events=[LegLossEvent(2.0, 7), LegLossEvent(1.0, 5)])
+    assert lost_leg_numbers(r) == [3, 1, 7, 5]
+    assert lost_leg_numbers(R) == []
+
+
+# --- helpers ---------------------------------------------------------------------------
+
+
+def test_physics_step_is_the_engines_own():
+    assert physics_step(cfg()) == ("engine.physics_dt", P.physics_dt)
+    assert physics_step(cfg(engine=replace(M, physics_dt=1.25e-4))) == ("engine.physics_dt", 1.25e-4)
+
+
+def test_robot_sizes_per_engine():
+    """PyBullet: 5 … 39 legs (PYBULLET_MAX_LEGS, measured); MuJoCo: 5 … 100 (tested)."""
+    assert max_legs() == PYBULLET_MAX_LEGS == 39
+    assert supported_legs(cfg()) == (5, 39)
+    assert supported_legs(cfg(engine=MujocoConfig())) == (5, 100)
+
+
+def test_an_engine_without_a_measured_size_range_is_refused():
+    run = cfg(engine=replace(P, name="bullet3"))
+    with pytest.raises(ConfigError) as err:
+        supported_legs(run)
+    assert (err.value.field_name, err.value.value) == ("engine", "bullet3")
+    assert err.value.allowed == (
+        "one of ['mujoco', 'pybullet'] (an engine with a measured robot-size range, "
+        "SUPPORTED_LEGS)"
+    )
+
+
+def test_robot_dof_counts_root_pitch_and_leg_joints():
+    """3 planar root joints + N − 1 pitch joints + 2 per leg: 62 at 20 legs, 119 at
+    PyBullet's 39 (the joints PyBullet's 128-DOF state commands still hold), 128 at 42."""
+    assert [robot_dof(n) for n in (1, 20, 39, 42)] == [5, 62, 119, 128]
+
+
+def test_as_dict_is_the_manifest_of_the_whole_tree():
+    """Plain dicts and lists all the way down, the same as `dataclasses.asdict` (an
+    independent implementation), the leg-loss events included."""
+    run = cfg({"lost_legs": [2], "leg_loss_events": [LegLossEvent(1.5, 4)]})
+    tree = as_dict(run)
+    assert tree == dataclasses.asdict(run)
+    assert list(tree) == [f.name for f in dataclasses.fields(RunConfig)]
+    assert tree["robot"]["leg_loss_events"] == [{"t": 1.5, "leg": 4}]
+    assert tree["robot"]["lost_legs"] == [2]
+    assert tree["engine"] == {
+        "name": "pybullet",
+        "physics_dt": 2.0e-4,
+        "solver_iterations": 50,
+        "contact_breaking_threshold": 2.0e-5,
+    }
+    assert as_dict(3.5) == 3.5 and as_dict(None) is None and as_dict("x") == "x"
+    assert as_dict([LegLossEvent(0.0, 1), 2]) == [{"t": 0.0, "leg": 1}, 2]
+
+
+# --- the controller --------------------------------------------------------------------
+
+
+def test_a_baseline_clock_needs_two_control_steps_per_period():
+    """The clock is sampled every control step: a period of exactly 2 steps (2 ms) is
+    the shortest accepted."""
+    validate(cfg(controller=BaselineConfig(period=2 * S.control_dt)))
+    refused(
+        cfg(controller=BaselineConfig(period=2 * S.control_dt - EPS)),
+        "controller.period",
+        2 * S.control_dt - EPS,
+        f"≥ 2·sim.control_dt = {2 * S.control_dt!r} s (the clock is sampled every control step)",
+    )
+    validate(cfg(controller=BaselineConfig(period=2.5 * S.control_dt)))
+
+
+def test_x_get_refusal_states_both_bounds():
+    refused(
+        cfg(controller=replace(C, x_get=C.x_aep)),
+        "controller.x_get",
+        C.x_aep,
+        f"< x_aep = {C.x_aep!r} and ≥ −x_pep = {-C.x_pep!r}",
+    )
+
+
+def test_an_unknown_lost_front_neighbour_is_refused_with_the_choices():
+    refused(
+        cfg(controller=replace(C, lost_front_neighbour="furthest")),
+        "controller.lost_front_neighbour",
+        "furthest",
+        "nearest | none",
+    )
+
+
+@pytest.mark.parametrize("name", ["v_stance", "v_swing", "v_landing"])
+def test_a_leg_may_not_sweep_its_whole_range_in_one_control_step(name):
+    """hip_angle_limit / control_dt = 1.0 rad / 1 ms = 1000 rad/s is the fastest
+    accepted."""
+    limit = R.hip_angle_limit / S.control_dt
+    validate(cfg(controller=replace(C, **{name: limit})))
+    refused(
+        cfg(controller=replace(C, **{name: limit + 1.0})),
+        f"controller.{name}",
+        limit + 1.0,
+        f"≤ robot.hip_angle_limit / sim.control_dt (rad/s) = {limit!r}",
     )
