@@ -561,3 +561,92 @@ def test_a_leg_may_not_sweep_its_whole_range_in_one_control_step(name):
         limit + 1.0,
         f"≤ robot.hip_angle_limit / sim.control_dt (rad/s) = {limit!r}",
     )
+
+
+@pytest.mark.parametrize(
+    "lost, events, field, value, allowed",
+    [
+        ([21], [], "robot.lost_legs[0]", 21, "a leg number in [1, robot.n_legs = 20] (1 = head)"),
+        (
+            [2],
+            [LegLossEvent(1.0, 0)],
+            "robot.leg_loss_events[0].leg",
+            0,
+            "a leg number in [1, robot.n_legs = 20] (1 = head)",
+        ),
+        (
+            [4],
+            [LegLossEvent(1.0, 4)],
+            "robot.leg_loss_events[0].leg",
+            4,
+            "a leg not already lost (each leg is lost once)",
+        ),
+        (
+            list(range(16, 2, -1)),
+            [LegLossEvent(1.0, 1), LegLossEvent(2.0, 2)],
+            "robot.lost_legs",
+            list(range(1, 17)),
+            "at most robot.n_legs − 5 = 15 legs lost, with robot.leg_loss_events (fewer than "
+            "5 working legs cannot hold the body's pitch)",
+        ),
+    ],
+)
+def test_lost_leg_refusals_report_the_leg(lost, events, field, value, allowed):
+    """A leg outside 1 … n_legs, a leg lost twice, or more than n_legs − 5 lost (the
+    start and the events together, reported sorted)."""
+    refused(cfg({"lost_legs": lost, "leg_loss_events": events}), field, value, allowed)
+
+
+# --- the load --------------------------------------------------------------------------
+
+
+def test_robot_mass_counts_n_bases_and_feet_and_n_plus_one_pitch_joints():
+    """2.23 g for the default robot; 5 · (1 + 2) + 6 · 4 = 39 kg with distinct masses."""
+    assert robot_mass(R) == pytest.approx(20 * (6e-5 + 2e-5) + 21 * 3e-5, rel=1e-15)
+    r = replace(R, n_legs=5, mass_c=1.0, mass_foot=2.0, mass_t=4.0)
+    assert robot_mass(r) == 39.0
+
+
+def test_a_contact_threshold_equal_to_the_weight_is_refused():
+    """No foot carries more than the whole weight; a threshold equal to it (21.9 mN)
+    could be sensed only with every other foot in the air: refused (strict)."""
+    validate(cfg(controller=replace(C, n_contact=WEIGHT * (1 - 1e-9))))
+    refused(
+        cfg(controller=replace(C, n_contact=WEIGHT)),
+        "controller.n_contact",
+        WEIGHT,
+        f"< the robot's weight = {WEIGHT!r} N (robot.mass_*, sim.gravity): no foot can sense more",
+    )
+
+
+ROOM = C.l_bar - R.leg_length_min  # 4 mm: what a leg can give between L̄ and its shortest
+
+
+def test_legs_too_soft_for_the_weight_are_refused_with_the_numbers():
+    """0.2 N/m: 20 legs sag 21.9 mN / 4 N/m = 5.5 mm, more than the 4 mm of room."""
+    k = 0.2
+    sag = WEIGHT / (20 * k)
+    refused(
+        cfg({"leg_stiffness": k}),
+        "robot.mass_c",
+        R.mass_c,
+        f"a robot weight (robot.mass_*, sim.gravity) < working legs · robot.leg_stiffness · "
+        f"(controller.l_bar − robot.leg_length_min) = {20 * k * ROOM!r} N: with every "
+        f"working leg down they sag {sag!r} m, more than the {ROOM!r} m a leg can give",
+    )
+
+
+def test_a_sag_of_exactly_the_room_is_refused():
+    """k = weight / (20 · room) divides back to a sag of exactly 4 mm (checked)."""
+    k = WEIGHT / (20 * ROOM)
+    assert WEIGHT / (20 * k) == ROOM
+    assert refusal(cfg({"leg_stiffness": k})).field_name == "robot.mass_c"
+    validate(cfg({"leg_stiffness": k * (1 + 1e-9)}))
+
+
+def test_the_load_is_shared_by_the_working_legs_only():
+    """0.3 N/m: 20 legs sag 3.6 mm (accepted), the 15 left after 5 losses 4.9 mm
+    (refused)."""
+    validate(cfg({"leg_stiffness": 0.3}))
+    err = refusal(cfg({"leg_stiffness": 0.3, "lost_legs": [2, 4, 6, 8, 10]}))
+    assert err.field_name == "robot.mass_c"
