@@ -650,3 +650,53 @@ def test_the_load_is_shared_by_the_working_legs_only():
     validate(cfg({"leg_stiffness": 0.3}))
     err = refusal(cfg({"leg_stiffness": 0.3, "lost_legs": [2, 4, 6, 8, 10]}))
     assert err.field_name == "robot.mass_c"
+
+
+# --- unknown keys and non-finite numbers -------------------------------------------------
+
+
+def test_an_unknown_key_is_refused_with_its_value_and_the_known_fields():
+    """What ``+engine.foo=1`` leaves after OmegaConf.to_object: an attribute beyond the
+    dataclass fields, named with its path and the schema's fields, sorted."""
+    engine = PybulletConfig()
+    engine.foo = 1  # type: ignore[attr-defined]
+    refused(
+        cfg(engine=engine),
+        "engine.foo",
+        1,
+        "a field of PybulletConfig: contact_breaking_threshold, name, physics_dt, "
+        "solver_iterations",
+    )
+
+
+def test_unknown_keys_and_non_finite_numbers_inside_lists_are_named_by_index():
+    event = LegLossEvent(1.0, 3)
+    event.when = 2.0  # type: ignore[attr-defined]
+    refused(
+        cfg({"leg_loss_events": [LegLossEvent(0.5, 2), event]}),
+        "robot.leg_loss_events[1].when",
+        2.0,
+        "a field of LegLossEvent: leg, t",
+    )
+    profile = [1.0] * (R.n_legs - 1)
+    profile[3] = math.inf
+    refused(
+        cfg({"body_stiffness_profile": profile}),
+        "robot.body_stiffness_profile[3]",
+        math.inf,
+        "a finite number",
+    )
+
+
+def test_a_control_step_one_part_in_a_billion_short_of_a_physics_step_is_one_step():
+    """The tolerance below one physics step is 1e-9 of it, inclusive. A power-of-two
+    step (2⁻¹² s ≈ 0.24 ms, on MuJoCo, whose pitch-spring bound allows it) makes the
+    ratio exactly 1 − 1e-9 (checked)."""
+    dt = 2.0**-12
+    control = (1.0 - 1e-9) * dt
+    assert control / dt == 1.0 - 1e-9
+    run = cfg(
+        sim={"control_dt": control, "record_dt": 40 * control},
+        engine=replace(M, physics_dt=dt),
+    )
+    validate(run)
