@@ -22,7 +22,6 @@ from pathlib import Path
 import pytest
 
 from centipede.config import (
-    BaselineConfig,
     BODY_STIFFNESS_STEP_LIMIT,
     MAX_PHYSICS_STEPS,
     MAX_SETTLE_TIME,
@@ -30,6 +29,7 @@ from centipede.config import (
     MIN_PHYSICS_DT,
     PYBULLET_MAX_LEGS,
     PYBULLET_MIN_CONTACT_DAMPING,
+    BaselineConfig,
     ConfigError,
     ControllerConfig,
     LegLossEvent,
@@ -351,7 +351,11 @@ def test_the_shortest_physics_step_is_accepted_and_one_below_is_refused():
 @pytest.mark.parametrize(
     "field, value, allowed",
     [
-        ("initial_clearance", C.l_bar + EPS, f"≤ controller.l_bar (placed, not dropped) = {C.l_bar!r}"),
+        (
+            "initial_clearance",
+            C.l_bar + EPS,
+            f"≤ controller.l_bar (placed, not dropped) = {C.l_bar!r}",
+        ),
         ("settle_time", MAX_SETTLE_TIME + EPS, f"≤ MAX_SETTLE_TIME (s) = {MAX_SETTLE_TIME!r}"),
         (
             "max_penetration",
@@ -469,7 +473,10 @@ def test_lost_leg_numbers_lists_the_start_then_the_events_in_order():
 
 def test_physics_step_is_the_engines_own():
     assert physics_step(cfg()) == ("engine.physics_dt", P.physics_dt)
-    assert physics_step(cfg(engine=replace(M, physics_dt=1.25e-4))) == ("engine.physics_dt", 1.25e-4)
+    assert physics_step(cfg(engine=replace(M, physics_dt=1.25e-4))) == (
+        "engine.physics_dt",
+        1.25e-4,
+    )
 
 
 def test_robot_sizes_per_engine():
@@ -485,8 +492,7 @@ def test_an_engine_without_a_measured_size_range_is_refused():
         supported_legs(run)
     assert (err.value.field_name, err.value.value) == ("engine", "bullet3")
     assert err.value.allowed == (
-        "one of ['mujoco', 'pybullet'] (an engine with a measured robot-size range, "
-        "SUPPORTED_LEGS)"
+        "one of ['mujoco', 'pybullet'] (an engine with a measured robot-size range, SUPPORTED_LEGS)"
     )
 
 
