@@ -706,3 +706,12 @@ def test_a_control_step_one_part_in_a_billion_short_of_a_physics_step_is_one_ste
         engine=replace(M, physics_dt=dt),
     )
     validate(run)
+
+
+def test_a_config_without_an_engine_gets_pybullets_defaults():
+    """The schema's engine is None so that Hydra can put either engine in; a config
+    built without one runs on PyBullet, the reference engine."""
+    run = RunConfig()
+    assert run.engine == PybulletConfig()
+    validate(run)
+    assert RunConfig(engine=MujocoConfig()).engine == MujocoConfig()
