@@ -715,3 +715,16 @@ def test_a_config_without_an_engine_gets_pybullets_defaults():
     assert run.engine == PybulletConfig()
     validate(run)
     assert RunConfig(engine=MujocoConfig()).engine == MujocoConfig()
+
+
+def test_a_leg_loss_may_come_at_the_start_or_at_the_end_of_the_run():
+    """[0, sim.duration] inclusive: t = 0 is the first control step, t = duration the
+    last; 0.5 s is inside; just after the end is refused (it would never fire)."""
+    for t in (0.0, 0.5, S.duration):
+        validate(cfg({"leg_loss_events": [LegLossEvent(t, 3)]}))
+    refused(
+        cfg({"leg_loss_events": [LegLossEvent(1.0, 2), LegLossEvent(S.duration + EPS, 3)]}),
+        "robot.leg_loss_events[1].t",
+        S.duration + EPS,
+        f"[0, sim.duration = {S.duration!r}] s (an event after the run never fires)",
+    )
