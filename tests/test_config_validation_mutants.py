@@ -202,8 +202,8 @@ def test_a_friction_patch_needs_a_foot_coefficient():
 
 
 def test_a_soft_patch_holds_the_whole_weight_on_one_foot_within_the_penetration():
-    """weight / k < sim.max_penetration: the default robot (21.6 mN) on one foot sinks
-    less than 0.3 mm for k above 72 N/m."""
+    """weight / k < sim.max_penetration: the default robot (21.9 mN) on one foot sinks
+    less than 0.3 mm for k above 72.9 N/m."""
     limit = WEIGHT / S.max_penetration
     soft = PatchConfig(friction=None, stiffness=limit * (1 - 1e-6), damping=1.0)
     refused(
@@ -227,7 +227,7 @@ def test_a_sinking_exactly_equal_to_the_penetration_is_refused():
 
 @pytest.mark.parametrize("stiffness", [0.5, 1.0])
 def test_a_stiffness_below_one_newton_per_metre_is_checked_too(stiffness):
-    """0.5 N/m would sink the 21.6 mN robot by 43 mm: refused like any too soft patch."""
+    """0.5 N/m would sink the 21.9 mN robot by 44 mm: refused like any too soft patch."""
     err = refusal(cfg(terrain=PatchConfig(friction=None, stiffness=stiffness, damping=1.0)))
     assert (err.field_name, err.value) == ("terrain.stiffness", stiffness)
     assert err.allowed.startswith("> the robot's weight / sim.max_penetration")
