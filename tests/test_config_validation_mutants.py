@@ -55,14 +55,13 @@ R, C, S = RobotConfig(), ControllerConfig(), SimConfig()
 WEIGHT = robot_mass(R) * S.gravity
 
 
-def cfg(robot=None, controller=None, sim=None, terrain=None, engine=None, **top) -> RunConfig:
+def cfg(robot=None, controller=None, sim=None, terrain=None, engine=None) -> RunConfig:
     return RunConfig(
         robot=replace(R, **(robot or {})),
         controller=controller if controller is not None else C,
         sim=replace(S, **(sim or {})),
         terrain=terrain if terrain is not None else TerrainConfig(),
         engine=engine if engine is not None else PybulletConfig(),
-        **top,
     )
 
 
