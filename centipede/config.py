@@ -698,10 +698,13 @@ def _check_controller(cfg: RunConfig) -> None:
             c.beta,
             f"< robot.leg_length_max − l_bar = {r.leg_length_max - c.l_bar!r}",
         )
-    stroke = max(c.x_aep, c.x_pep)
+    # the larger stroke limit, named by its own field (x_pep beyond reach is x_pep's fault)
+    field, stroke = max(
+        ("controller.x_aep", c.x_aep), ("controller.x_pep", c.x_pep), key=lambda f: f[1]
+    )
     if stroke >= c.l_bar * math.sin(r.hip_angle_limit):
         raise ConfigError(
-            "controller.x_aep",
+            field,
             stroke,
             f"< l_bar·sin(robot.hip_angle_limit) = "
             f"{c.l_bar * math.sin(r.hip_angle_limit)!r} (the leg must reach "

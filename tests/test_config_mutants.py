@@ -259,7 +259,7 @@ CASES = {
     ),
     "x_pep beyond reach": (
         cfg(controller=ctrl(x_pep=REACH)),
-        "controller.x_aep",
+        "controller.x_pep",
         "< l_bar·sin(robot.hip_angle_limit)",
         cfg(controller=ctrl(x_pep=REACH - EPS)),
     ),
