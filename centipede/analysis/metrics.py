@@ -248,9 +248,12 @@ def compute_metrics(
     rng = np.random.default_rng(seed)
     # The null of the working legs: as if they were an intact robot of n_w legs (with
     # lost legs their spacing is wider; the null keeps the segment: an approximation).
-    null_defined = n_w >= 2 and all(
+    # One neighbour pair has R = 1 whatever its lag, and so has every draw of the null
+    # (its quantile then rounds to 1 + 2⁻⁵², above any R): order needs two pairs.
+    geometry_known = all(
         math.isfinite(v) for v in (geometry.x_pep, geometry.x_aep, geometry.spacing)
     )
+    null_defined = n_w >= 3 and geometry_known
     null = (
         initial_state_lags(rng, n_w, geometry) if null_defined else np.zeros((1, max(n_w - 1, 0)))
     )
@@ -265,9 +268,13 @@ def compute_metrics(
     )
     if not null_defined:
         order = cycle_order(cycles_all.iloc[:0], n_w, 0.0, 0.0, math.nan, null, rng)
-        warnings.append(
-            "order and convergence undefined: the config lacks x_pep, x_aep or the segment"
+        why = (
+            "the config lacks x_pep, x_aep or the segment"
+            if not geometry_known
+            else f"{n_w} working leg(s): one neighbour pair at most, whose order R is 1 "
+            "whatever its lag"
         )
+        warnings.append(f"order and convergence undefined: {why}")
     late_cycles = order.start >= window_start
     late_defined = late_cycles & np.isfinite(order.order)
     judged = waves_defined and bool(np.isfinite(order.order[late_cycles]).any())
@@ -278,7 +285,7 @@ def compute_metrics(
     converged = (settled and window_ordered >= WINDOW_ORDERED_MIN) if judged else None
     kept = persistence(order, first) if first is not None else None
     steady = steady_order_cycle(order, window_start) if judged else None
-    if waves_defined and not judged:
+    if waves_defined and null_defined and not judged:
         warnings.append(
             "convergence undefined: no body cycle of the analysis window has enough "
             "neighbour lags to judge its order"

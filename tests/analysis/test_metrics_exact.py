@@ -218,8 +218,6 @@ def test_a_config_without_the_stroke_leaves_order_undefined():
     m, series = compute_metrics(_replace(tables, manifest={**tables.manifest, "config": cfg}))
     assert m["metric_warnings"] == [
         "order and convergence undefined: the config lacks x_pep, x_aep or the segment",
-        "convergence undefined: no body cycle of the analysis window has enough "
-        "neighbour lags to judge its order",
         "physical validity undefined: the config lacks masses or speeds",
     ]
     assert m["physically_valid"] is None and m["stall_time"] is None

@@ -193,8 +193,15 @@ def test_two_working_legs_have_one_pair_and_a_wave(n_legs, lost, lag_ticks):
     # both feet off the ground for 15 ticks of every 38: not physically valid, said
     assert "physically invalid run: airborne" in m["metric_warnings"]
     assert m["legs_without_steps"] == []
-    # the null is defined for one pair (R of one lag is 1: the threshold is 1 too)
-    assert m["order_threshold"] == _null_threshold(2, 0.5)
+    # one pair has R = 1 whatever its lag (and so has every draw of the null): the order
+    # and convergence are undefined, and the warning says why, not "not converged"
+    assert m["order_threshold"] is None and m["converged"] is None
+    assert m["order_cycles"] == 0
+    assert (
+        "order and convergence undefined: 2 working leg(s): one neighbour pair at most, "
+        "whose order R is 1 whatever its lag" in m["metric_warnings"]
+    )
+    assert not [w for w in m["metric_warnings"] if w.startswith(("not converged", "convergence"))]
     assert m["wave_number_lags"] == pytest.approx(lag_ticks / 38, abs=1e-12)
     assert m["phase_lag_mean"] == pytest.approx(lag_ticks / 38, abs=1e-12)
     assert m["wave_number_groups"] is not None and m["wave_number_spectral"] is not None
@@ -207,6 +214,7 @@ def test_one_working_leg_has_no_wave_and_says_so():
     from 9.50 s to 18.62 s, the last cycle ending on the last sample)."""
     m, _ = compute_metrics(with_leg_lost(wave_gait(n_legs=2), 2))
     assert ONE_LEG in m["metric_warnings"]
+    assert not [w for w in m["metric_warnings"] if "lacks x_pep" in w]  # the config is fine
     assert m["n_step_cycles"] == 25 and m["legs_without_steps"] == []
     for key in (
         "wave_number_lags",
