@@ -55,6 +55,12 @@ class ClockCommand:
     length: np.ndarray
 
 
+def stroke_angles(cfg: BaselineConfig) -> tuple[float, float]:
+    """θ_AEP = −asin(x_AEP / L̄) and θ_PEP = asin(x_PEP / L̄) (rad): the natural angles
+    at which the clock turns a leg from stance to swing and back."""
+    return float(-np.arcsin(cfg.x_aep / cfg.l_bar)), float(np.arcsin(cfg.x_pep / cfg.l_bar))
+
+
 def clock_command(
     cfg: BaselineConfig, cycle: np.ndarray, length_range: tuple[float, float]
 ) -> ClockCommand:
@@ -62,8 +68,7 @@ def clock_command(
     [0, 1)): stance for the first ``duty_factor`` of it, the natural angle swept at a
     constant rate from θ_AEP to θ_PEP and back. Shared by the gait and by the initial
     state it starts in, so the first step commands the pose the robot stands in."""
-    theta_aep = -np.arcsin(cfg.x_aep / cfg.l_bar)
-    theta_pep = np.arcsin(cfg.x_pep / cfg.l_bar)
+    theta_aep, theta_pep = stroke_angles(cfg)
     stance = cycle < cfg.duty_factor
     sweep = theta_pep - theta_aep
     t_stance, t_swing = cfg.duty_factor * cfg.period, (1.0 - cfg.duty_factor) * cfg.period
@@ -102,8 +107,7 @@ class PredeterminedGait:
         self.n_legs = n_legs
         self.start = start
         self.length_range = (leg_length_min, leg_length_max)
-        self.theta_aep = -np.arcsin(cfg.x_aep / cfg.l_bar)
-        self.theta_pep = np.arcsin(cfg.x_pep / cfg.l_bar)
+        self.theta_aep, self.theta_pep = stroke_angles(cfg)
         self._phase = self._phases(0.0)
 
     @property
